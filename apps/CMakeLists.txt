@@ -1,0 +1,26 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Off-screen rendering (OSMesa) and H.264 encoding (libavcodec/libavformat).
+file(GLOB QUADSIM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cc)
+add_library(quadsim_render STATIC ${QUADSIM_RENDER_SOURCES})
+target_include_directories(quadsim_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadsim_render PUBLIC mujoco::mujoco PkgConfig::OSMESA PkgConfig::LIBAV
+                      Eigen3::Eigen)
+target_compile_options(quadsim_render PRIVATE -Wall -Wextra)
+
+# Scenarios, runner, outputs, figures, studies: everything but main().
+file(GLOB QUADSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(FILTER QUADSIM_APP_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
+add_library(quadsim_app STATIC ${QUADSIM_APP_SOURCES})
+target_include_directories(quadsim_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadsim_app PUBLIC quadsim_plugin quadsim_controller quadsim_render
+                      yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(quadsim_app PRIVATE -Wall -Wextra)
+
+add_executable(quadsim ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)

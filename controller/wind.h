@@ -1,0 +1,53 @@
+// Disturbance (wind) models shared by the analytic plant and the MuJoCo plugin.
+//
+// Contract: Accel_W(t, p_W) returns the disturbance acceleration D = (D_x, D_y, D_z) of (3.40) in
+// m/s^2, world frame, at time t [s] and COM position p_W [m]. The plant applies the world force
+// m*D at the centre of mass. Implementations are pure functions of their arguments (any
+// randomness is drawn from the seed at construction), so RK4 stages, reruns and threads agree.
+#ifndef QUADSIM_CONTROLLER_WIND_H_
+#define QUADSIM_CONTROLLER_WIND_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace quadsim {
+
+class Disturbance {
+ public:
+  virtual ~Disturbance() = default;
+  virtual Eigen::Vector3d Accel_W(double t, const Eigen::Vector3d& p_W) const = 0;
+  // One line for logs and the HUD, e.g. "thesis gust |D| <= (2, 3, 5) m/s^2".
+  virtual std::string Describe() const = 0;
+};
+
+// Configuration of every shipped disturbance model; see WindConfig::Make.
+struct WindConfig {
+  std::string type = "none";  // none | constant | gust | steps | dryden | csv
+  // constant: D = amplitude. gust (thesis, SPEC §6): D_i = amplitude_i * sin(2*pi*f*t... see below)
+  Eigen::Vector3d amplitude = Eigen::Vector3d::Zero();  // m/s^2
+  // gust: D_i = amplitude_i * sin(omega * t + phase_i), omega in rad/s (thesis gust: 0.1).
+  double omega = 0.1;                                   // rad/s
+  Eigen::Vector3d phase = Eigen::Vector3d::Zero();      // rad
+  // steps: piecewise-constant D, step_values[k] from step_times[k] on (before the first: zero).
+  std::vector<double> step_times;                       // s, increasing
+  std::vector<Eigen::Vector3d> step_values;             // m/s^2
+  // dryden: seeded turbulence, filtered white noise with standard deviation sigma per axis and
+  // correlation time tau, sampled at sample_dt and interpolated linearly; mean = amplitude.
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();      // m/s^2
+  double tau = 1.0;                                     // s
+  double sample_dt = 0.01;                              // s
+  double duration = 60.0;                               // s, table length (held after)
+  unsigned long long seed = 1;
+  // csv: a file with header t,dx,dy,dz (s, m/s^2), interpolated linearly, held at the ends.
+  std::string csv_path;
+
+  // Builds the model; on bad configuration returns null and sets *error (names the field).
+  std::unique_ptr<Disturbance> Make(std::string* error) const;
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_CONTROLLER_WIND_H_
