@@ -1,0 +1,138 @@
+// Headless off-screen rendering of a MuJoCo scene: an OSMesa (software OpenGL) context, MuJoCo's
+// abstract scene and OpenGL renderer, the desired and flown paths drawn as extra geoms, and a
+// text HUD. Produces RGB24 frames (top row first) for the video writer and PNG stills.
+//
+// Depends only on MuJoCo, OSMesa, libav* and Eigen: no quadsim controller or plugin code, so any
+// app can call it with an mjModel/mjData.
+//
+// Threading: one Renderer per thread. Each Renderer owns its own OSMesa context and makes it
+// current at the start of every call that uses OpenGL, so several Renderers may live in one
+// thread (used in turn) or in different threads (used at the same time).
+#ifndef QUADSIM_APPS_RENDER_RENDERER_H_
+#define QUADSIM_APPS_RENDER_RENDERER_H_
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <mujoco/mujoco.h>
+
+namespace quadsim {
+
+// Where the camera looks from.
+struct CameraSpec {
+  // Name of a camera in the model ("chase", "fixed", "top", ...). When the model has a camera of
+  // this name it is used as is (its mode, pose and fovy come from the MJCF). When the name is
+  // empty or the model has no such camera, a free camera tracks `track_body` with the
+  // distance/azimuth/elevation below.
+  std::string name = "chase";
+  // Body the free camera looks at (its world position xpos). Empty: the first body that has a
+  // free joint, else the world origin.
+  std::string track_body;
+  double distance_m = 4.0;       // free camera: distance from the look-at point [m]
+  double azimuth_deg = 135.0;    // free camera: azimuth about world +z, 0 looks along +x [deg]
+  double elevation_deg = -25.0;  // free camera: elevation, negative looks down [deg]
+  // Free camera: added to the tracked point [m, world frame] (e.g. look slightly above the body).
+  Eigen::Vector3d lookat_offset_W = Eigen::Vector3d::Zero();
+};
+
+// How a path (desired trajectory, flown trail) is drawn.
+enum class PathStyle {
+  kLine,     // unlit GL lines, `line_width_px` wide: cheapest in software rendering
+  kCapsule,  // thin lit capsules of radius `capsule_radius_m`: nicer, slower
+};
+
+// Fixed at construction: quality/speed trade-offs of the software renderer.
+struct RenderOptions {
+  bool shadows = true;       // shadow mapping (costs one extra depth pass per light)
+  bool reflection = false;   // reflective floor (costs one extra scene pass)
+  bool skybox = true;        // skybox texture, if the model has one
+  int shadow_size = 1024;    // shadow map size [px] (m->vis.quality.shadowsize)
+  int multisamples = 0;      // MSAA samples of the off-screen buffer (0: none, fastest)
+  int font_scale = mjFONTSCALE_150;  // mjtFontScale for the HUD text
+  // Budget of extra scene geoms for each path [segments]. Longer paths are decimated evenly to
+  // fit (the first and last points are always kept).
+  int max_path_segments = 1000;
+  PathStyle path_style = PathStyle::kLine;
+  double line_width_px = 2.0;        // kLine width [px]
+  double capsule_radius_m = 0.01;    // kCapsule radius [m]
+  std::array<float, 4> desired_rgba{{0.10f, 0.45f, 1.00f, 1.0f}};  // desired trajectory: blue
+  std::array<float, 4> flown_rgba{{1.00f, 0.35f, 0.10f, 1.0f}};    // flown trail: orange
+};
+
+// Off-screen renderer for one model. Not copyable.
+class Renderer {
+ public:
+  // Creates the OSMesa context and MuJoCo's scene and GL context for `m` at width x height [px].
+  // The renderer keeps its own copy of `m` (taken now; later edits of `m` are not seen) with the
+  // off-screen buffer size set to width x height, so the caller need not touch m->vis.
+  // Throws std::invalid_argument for a non-positive size and std::runtime_error when the OSMesa
+  // context or MuJoCo's GL context cannot be created.
+  Renderer(const mjModel* m, int width, int height, const RenderOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Selects the camera for the following frames. Throws std::invalid_argument when
+  // `track_body` names a body that does not exist.
+  void SetCamera(const CameraSpec& camera);
+  const CameraSpec& camera() const { return camera_; }
+
+  // Sets the polylines drawn in the following frames [m, world frame]: the desired trajectory
+  // and the flown trail. Either may be empty. Copies the points.
+  void SetPaths(const std::vector<Eigen::Vector3d>& desired_W,
+                const std::vector<Eigen::Vector3d>& flown_W);
+
+  // Renders the state in `d` (made for the model given at construction) with the HUD text:
+  // `hud_left` lines in the top-left corner, `hud_right` lines in the top-right corner. A line
+  // that contains a tab is drawn as two columns, "label\tvalue". Returns the frame: RGB24,
+  // width*height*3 bytes, top row first; the reference stays valid until the next Render.
+  // `d` is not changed in any way visible to the simulation, but MuJoCo's mjv_updateScene takes
+  // a non-const mjData, so the caller must not step `d` in another thread meanwhile.
+  const std::vector<uint8_t>& Render(mjData* d, const std::vector<std::string>& hud_left = {},
+                                     const std::vector<std::string>& hud_right = {});
+
+  // The last rendered frame (RGB24, top row first; zeros before the first Render).
+  const std::vector<uint8_t>& frame() const { return rgb_; }
+
+  // Writes the last rendered frame as a PNG (via a temporary file renamed on success). Returns
+  // false, with the reason in *error when given, on failure.
+  bool WritePng(const std::string& path, std::string* error = nullptr) const;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // OpenGL renderer string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
+  const std::string& gl_renderer() const { return gl_renderer_; }
+
+ private:
+  void MakeCurrent() const;
+  void AddPath(const std::vector<Eigen::Vector3d>& path_W, const std::array<float, 4>& rgba);
+  void UpdateFreeCamera(const mjData* d);
+
+  int width_ = 0, height_ = 0;
+  RenderOptions options_;
+  CameraSpec camera_;
+  mjModel* m_ = nullptr;            // own copy
+  void* osmesa_ = nullptr;          // OSMesaContext
+  std::vector<uint8_t> osmesa_buffer_;  // OSMesa's window buffer (unused for drawing)
+  mjvScene scn_;
+  mjvOption opt_;
+  mjvCamera cam_;
+  mjrContext con_;
+  int track_body_ = -1;             // free camera target body, -1: world origin
+  std::vector<Eigen::Vector3d> desired_W_, flown_W_;
+  std::vector<uint8_t> rgb_, rgb_bottom_up_;
+  std::string gl_renderer_;
+};
+
+// Encodes an RGB24 image (top row first, width*height*3 bytes) as PNG at `path` (temporary file,
+// renamed on success). Returns false, with the reason in *error when given, on failure.
+bool WritePngRgb24(const std::string& path, const uint8_t* rgb, int width, int height,
+                   std::string* error = nullptr);
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_RENDER_RENDERER_H_
