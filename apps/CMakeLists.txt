@@ -19,8 +19,9 @@ list(FILTER QUADSIM_APP_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
 add_library(quadsim_app STATIC ${QUADSIM_APP_SOURCES})
 target_include_directories(quadsim_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_app PUBLIC quadsim_plugin quadsim_controller quadsim_render
-                      yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+                      yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 target_compile_options(quadsim_app PRIVATE -Wall -Wextra)
 
 add_executable(quadsim ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
-target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)
+target_link_libraries(quadsim PRIVATE quadsim_app)
+target_compile_options(quadsim PRIVATE -Wall -Wextra)
