@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
@@ -31,7 +32,15 @@ struct ModelError : std::runtime_error {
 
 // Installs quadsim's mjcb_* callbacks and mju_user_error / mju_user_warning handlers
 // (the error handler throws ModelError instead of calling exit). Idempotent, thread-safe.
+// After a ModelError thrown out of mj_step/mj_forward the mjData is in an undefined state:
+// call mj_resetData before using it again. See plugin/README.md.
 void InstallCallbacks();
+// Sets the five mjcb_* callbacks back to null (benchmarks of bare MuJoCo only). The error and
+// warning handlers stay installed. Not to be called while any simulation runs.
+void UninstallCallbacks();
+// MuJoCo warnings (mju_warning) reported on the calling thread since the last call, oldest
+// first. The handler also prints each one to stderr with a "MuJoCo warning:" prefix.
+std::vector<std::string> TakeMujocoWarnings();
 
 // Owns an mjModel loaded from MJCF and the Airframe read from it.
 class QuadModel {
@@ -56,6 +65,14 @@ class QuadModel {
   // Switches the actuation mode (writes the model's parameters).
   void SetMode(ActuationMode mode);
 
+  // File name or the name given to LoadString (used in messages).
+  const std::string& name() const { return name_; }
+  // Composite centre of mass of the quadrotor subtree in the body frame [m] (zero for the
+  // plain airframe; below the frame origin with a payload).
+  const Eigen::Vector3d& com_B() const { return com_B_; }
+  // Index into d->act of rotor i's speed state (both modes; used in bldc mode).
+  const std::array<int, 4>& act_adr() const { return act_adr_; }
+
   int body_id() const { return body_id_; }
   int qpos_adr() const { return qpos_adr_; }
   int qvel_adr() const { return qvel_adr_; }
@@ -72,6 +89,10 @@ class QuadModel {
   int body_id_ = -1, qpos_adr_ = -1, qvel_adr_ = -1;
   std::array<int, 4> actuator_ids_{{-1, -1, -1, -1}};
   std::array<int, 4> site_ids_{{-1, -1, -1, -1}};
+  std::array<int, 4> act_adr_{{-1, -1, -1, -1}};
+  Eigen::Vector3d com_B_ = Eigen::Vector3d::Zero();
+  bool mode_overridden_ = false;
+  ActuationMode mode_override_ = ActuationMode::kIdeal;
 };
 
 // Called from mjcb_control at every integrator stage.
@@ -92,10 +113,14 @@ struct RunContext {
 void AttachContext(mjData* d, RunContext* ctx);
 RunContext* GetContext(const mjData* d);
 
-// Initial pose: position [m], ZYX Euler angles [rad], zero velocity, rotor speeds [rad/s].
+// Initial state: COM position p_W [m], ZYX Euler angles [rad], COM velocity v_W [m/s], body
+// rates w_B [rad/s] and rotor speeds omega [rad/s]. bldc: act = omega, ctrl = the steady voltage
+// of omega; ideal: ctrl = omega^2. Does not touch d->time; call mj_forward afterwards if derived
+// quantities (xpos, subtree_com, ...) are needed before the first mj_step.
 void SetInitialState(const QuadModel& quad, const State& x, const Eigen::Vector4d& omega,
                      mjData* d);
-// Thesis state from mjData (free joint: world linear velocity, body angular velocity).
+// Thesis state from mjData (free joint: world linear velocity, body angular velocity). p_W and
+// v_W are those of the composite COM (computed from qpos/qvel, no mj_forward needed).
 State ReadState(const QuadModel& quad, const mjData* d);
 // Rotor speeds [rad/s]: bldc mode the act states; ideal mode sqrt(max(ctrl, 0)).
 Eigen::Vector4d ReadRotorSpeeds(const QuadModel& quad, const mjData* d);
