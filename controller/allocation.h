@@ -36,9 +36,9 @@ Eigen::Vector4d AllocateSquares(const Airframe& airframe, double thrust,
 
 // Feasible Omega_des^2 in [0, Omega_max^2] per rotor for a wrench command.
 //  kClip: clamp(s_i, 0, Omega_max^2).
-//  kPrioritized: the yaw torque is scaled by the largest factor in [0, 1] that keeps every s_i
-//  inside [0, Omega_max^2] (bisection on the factor, exact for the linear allocation); if even
-//  zero yaw is infeasible the result is clipped per rotor.
+//  kPrioritized: the yaw torque is scaled by the largest factor f in [0, 1] that keeps every
+//  s_i inside [0, Omega_max^2] (s is linear in f, so f is exact); if even zero yaw is infeasible
+//  the zero-yaw squares are clipped per rotor.
 Eigen::Vector4d FeasibleSquares(const Airframe& airframe, double thrust,
                                 const Eigen::Vector3d& torque, AllocationMode mode);
 

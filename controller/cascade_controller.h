@@ -17,9 +17,12 @@
 //   reference; eta_dot = T_M^-1 w_B; a_eta from the attitude channels
 //   U_2 = B^-1 [T_M (a_eta - d(T_M^-1)/dt w_B) - A]                                   (4.35)
 //   T, U_2 clamped to (4.53).
-// Invalid (valid = false, finite fallback output): a non-finite input; u_z <= 1e-6; the
-// unclamped T <= 0 (U_x, U_y undefined: the fallback asks for level attitude, phi_des =
-// theta_des = 0, and keeps T clamped to 0).
+// Invalid (valid = false, output still finite): a non-finite input (all outputs zero);
+// u_z <= 1e-6 or cos(theta) ~ 0 (level attitude requested, torques zero); the unclamped T <= 0.
+// For T <= 0, U_x = m a_x / T is still evaluated with the negative T (option negative_thrust =
+// divide, the default: the thesis's numbers of SPEC §6 are reproduced only this way; the thrust
+// itself is clamped to 0) unless |T| < 1e-9 N or negative_thrust = level, where the fallback is
+// phi_des = theta_des = 0. The desired-angle differentiator is not advanced on a fallback.
 #ifndef QUADSIM_CONTROLLER_CASCADE_CONTROLLER_H_
 #define QUADSIM_CONTROLLER_CASCADE_CONTROLLER_H_
 
@@ -59,7 +62,8 @@ class CascadeController : public Controller {
 
  private:
   struct Translational {
-    bool valid = false;
+    bool valid = false;      // T > 0 and angles finite
+    bool angles_ok = false;  // desired angles computed (finite)
     double thrust_raw = 0.0;  // N, before the clamp
     DesiredAngles angles;
     Eigen::Vector3d sliding = Eigen::Vector3d::Zero();

@@ -10,6 +10,8 @@
 //   filter_wn:          rad/s (default 200)      second-order filter natural frequency
 //   filter_zeta:        (default 1)              second-order filter damping
 //   psi_source:         reference | measured     psi used in (3.47)/(3.48) (SPEC §6: reference)
+//   negative_thrust:    divide | level           U_x, U_y when the unclamped T <= 0 (see
+//                                                controller/cascade_controller.h)
 //
 // Families:
 //   bsmc: c, k, h, mu  (thesis (4.12)/(4.35)/(4.52), Table 5-2; 24 gains)
@@ -54,6 +56,7 @@ struct ControllerOptions {
   double filter_wn = 200.0;   // rad/s
   double filter_zeta = 1.0;   // -
   bool psi_from_reference = true;  // (3.47)/(3.48) with psi_des (true) or the measured psi
+  bool divide_negative_thrust = true;  // U_x = m a_x / T also for T < 0 (thesis behaviour)
 };
 
 enum class ControlLaw { kBsmc, kSmc, kBsc };

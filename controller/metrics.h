@@ -9,6 +9,8 @@
 #define QUADSIM_CONTROLLER_METRICS_H_
 
 #include <array>
+#include <cmath>
+#include <vector>
 #include <string>
 
 #include <Eigen/Dense>
@@ -77,7 +79,8 @@ class MetricsAccumulator {
     bool constant_ref = true;
     double r0 = 0.0, y0 = 0.0;
     double t_low = NAN, t_high = NAN;  // first crossings of the 10 % / 90 % levels
-    double t_last_out = NAN;           // last time the error was outside the band
+    double t_last_out = NAN;           // last sample time outside the band
+    double entered = NAN;              // time of the last entry into the band (NaN: outside)
     double extreme = 0.0;              // largest excursion past the target (signed by step)
   };
   MetricsConfig config_;
