@@ -1,5 +1,7 @@
 #include "apps/scenario.h"
 
+#include <limits>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +10,8 @@
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "controller/trajectories.h"
 
 #ifndef QUADSIM_SOURCE_DIR
 #define QUADSIM_SOURCE_DIR "."
@@ -235,75 +239,89 @@ std::string ExistingFile(MapReader& r, const std::string& k, const std::string& 
   return p;
 }
 
-SwitchingSpec ReadSwitching(MapReader& parent, const std::string& k, SwitchingSpec def) {
-  YAML::Node n = parent.Get(k);
-  if (!n.IsDefined()) return def;
-  MapReader r(parent.ctx(), n, parent.Key(k), parent.node());
-  def.function = r.Choice("function", def.function, {"sign", "sat", "tanh"});
-  def.boundary = r.Number("boundary", def.boundary, 0.0, 1e6, /*lo_open=*/true);
-  r.Finish();
-  return def;
+// A scalar as text (numbers keep the spelling the user wrote).
+std::string ScalarText(MapReader& r, const std::string& k, const YAML::Node& n) {
+  if (!n.IsScalar()) r.Fail(k, n, "expected a single value, got " + MapReader::Describe(n));
+  return n.Scalar();
 }
 
-TrajectorySpec ReadTrajectory(MapReader& parent) {
-  TrajectorySpec t;
+// trajectory: {type: ..., <MakeTrajectory parameters>}. Waypoint `points` may be a list of
+// [t, x, y, z] or the factory's "t x y z; ..." text.
+void ReadTrajectory(MapReader& parent, Scenario* s) {
   YAML::Node n = parent.Get("trajectory");
-  if (!n.IsDefined()) return t;
+  if (!n.IsDefined()) return;
+  if (n.IsScalar()) {  // shorthand: trajectory: circle
+    s->trajectory = parent.Choice("trajectory", "setpoint", TrajectoryTypes());
+    return;
+  }
   MapReader r(parent.ctx(), n, "trajectory", parent.node());
-  t.type = r.Choice("type", "setpoint", {"setpoint", "circle", "eight", "helix", "waypoints"});
-  // Per-type defaults: the thesis's §5.3 references.
-  if (t.type == "setpoint") {
-    t.position = Eigen::Vector3d(2, 2, 4);
-  } else if (t.type == "circle") {
-    t.position = Eigen::Vector3d(0, 0.5, 3);
-    t.radius = 0.5;
-    t.omega = kPi / 20.0;
-  } else if (t.type == "eight") {
-    t.position = Eigen::Vector3d(0, 0, 2);
-    t.amplitude = Eigen::Vector2d(1.0, 0.5);
-    t.omega = 1.0;
-  } else if (t.type == "helix") {
-    t.position = Eigen::Vector3d(0, 0, 0);
-    t.omega = 0.05;
-    t.climb_rate = 0.3;
+  s->trajectory = r.Choice("type", "setpoint", TrajectoryTypes());
+  std::map<std::string, YAML::Node> nodes;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (k == "type") continue;
+    YAML::Node v = r.Get(k);
+    if (!v.IsDefined()) continue;
+    nodes[k] = v;
+    if (k == "points" && v.IsSequence()) {
+      std::ostringstream os;
+      os.precision(17);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const Eigen::VectorXd p = r.ToVector("points", v[i], 4);
+        os << (i ? "; " : "") << p[0] << " " << p[1] << " " << p[2] << " " << p[3];
+      }
+      s->trajectory_params[k] = os.str();
+    } else {
+      s->trajectory_params[k] = ScalarText(r, k, v);
+    }
   }
-  t.psi = r.Number("psi", 0.0, -2 * kPi, 2 * kPi);
-  if (t.type != "waypoints") {
-    t.position = r.Vec3(t.type == "setpoint" ? "position" : "center", t.position);
+  std::string error;
+  if (!MakeTrajectory(s->trajectory, s->trajectory_params, &error)) {
+    // Point at the parameter the factory names, if any.
+    for (const auto& [k, v] : nodes) {
+      if (error.find("'" + k + "'") != std::string::npos) r.Fail(k, v, error);
+    }
+    r.Fail("type", n["type"].IsDefined() ? n["type"] : n, error);
   }
-  if (t.type == "circle") {
-    t.radius = r.Number("radius", t.radius, 0.0, 1e4);
-    t.omega = r.Number("omega", t.omega, -100.0, 100.0);
-  } else if (t.type == "eight") {
-    t.amplitude = r.Vector("amplitude", t.amplitude);
-    t.omega = r.Number("omega", t.omega, -100.0, 100.0);
-  } else if (t.type == "helix") {
-    t.omega = r.Number("omega", t.omega, -100.0, 100.0);
-    t.climb_rate = r.Number("climb_rate", t.climb_rate, -100.0, 100.0);
-  } else if (t.type == "waypoints") {
-    YAML::Node pts = r.Get("points");
-    if (!pts.IsDefined()) r.Fail("points", n, "required for type waypoints");
-    if (!pts.IsSequence() || pts.size() < 2) {
-      r.Fail("points", pts, "expected a list of at least 2 points [x, y, z]");
+  r.Finish();
+}
+
+// switching: per channel (x, y, z, phi, theta, psi) or group (position = x, y, z;
+// attitude = phi, theta, psi): a function name or {function, boundary}. Returns gains params.
+std::vector<std::pair<std::string, std::string>> ReadSwitching(MapReader& parent) {
+  std::vector<std::pair<std::string, std::string>> params;
+  YAML::Node n = parent.Get("switching");
+  if (!n.IsDefined()) return params;
+  MapReader r(parent.ctx(), n, "switching", parent.node());
+  const std::vector<std::pair<std::string, std::vector<std::string>>> groups = {
+      {"position", {"x", "y", "z"}}, {"attitude", {"phi", "theta", "psi"}},
+      {"x", {"x"}}, {"y", {"y"}}, {"z", {"z"}},
+      {"phi", {"phi"}}, {"theta", {"theta"}}, {"psi", {"psi"}}};
+  for (const auto& [key, channels] : groups) {
+    YAML::Node v = r.Get(key);
+    if (!v.IsDefined()) continue;
+    std::string function;
+    std::optional<double> boundary;
+    if (v.IsScalar()) {
+      function = r.Choice(key, "", {"sign", "sat", "tanh"});
+    } else {
+      MapReader m(parent.ctx(), v, r.Key(key), n);
+      function = m.Choice("function", "sat", {"sign", "sat", "tanh"});
+      boundary = m.OptionalNumber("boundary", 0.0, 1e6, /*lo_open=*/true);
+      m.Finish();
     }
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      t.points.push_back(r.ToVector("points", pts[i], 3));
-    }
-    YAML::Node times = r.Get("times");
-    if (!times.IsDefined()) r.Fail("times", n, "required for type waypoints");
-    if (!times.IsSequence() || times.size() != pts.size()) {
-      r.Fail("times", times,
-             "expected a list of " + std::to_string(pts.size()) + " times (one per point)");
-    }
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      const double ti = r.ToNumber("times", times[i]);
-      if (i == 0 && ti != 0.0) r.Fail("times", times[i], "the first time must be 0");
-      if (i > 0 && ti <= t.times.back()) r.Fail("times", times[i], "times must increase");
-      t.times.push_back(ti);
+    for (const auto& ch : channels) {
+      params.emplace_back("switch_" + ch, function);
+      if (boundary) {
+        std::ostringstream os;
+        os.precision(17);
+        os << *boundary;
+        params.emplace_back("boundary_" + ch, os.str());
+      }
     }
   }
   r.Finish();
-  return t;
+  return params;
 }
 
 WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long long seed) {
@@ -342,6 +360,8 @@ WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long lon
   if (w.type == "steps" && w.step_times.empty()) r.Fail("steps", n, "required for type steps");
   if (w.type == "csv" && w.csv_path.empty()) r.Fail("csv", n, "required for type csv");
   r.Finish();
+  std::string error;
+  if (!w.Make(&error)) r.Fail("type", n["type"].IsDefined() ? n["type"] : n, error);
   return w;
 }
 
@@ -364,30 +384,6 @@ void SetPath(YAML::Node node, const std::vector<std::string>& parts, std::size_t
 std::string DefaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml"; }
 std::string DefaultGainsPath() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/gains/thesis.yaml"; }
 std::string ScenarioDir() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/scenarios"; }
-
-std::map<std::string, double> ReadGainsFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(path + ":1: key 'gains': cannot read the gains file");
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": key 'gains': " + e.msg);
-  }
-  if (!root.IsMap()) throw ScenarioError(path + ":1: key 'gains': expected a map of name: number");
-  std::map<std::string, double> gains;
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    double v = 0;
-    if (!it->second.IsScalar() || !YAML::convert<double>::decode(it->second, v) ||
-        !std::isfinite(v)) {
-      throw ScenarioError(path + ":" + std::to_string(it->second.Mark().line + 1) + ": key '" +
-                          k + "': expected a finite number");
-    }
-    gains[k] = v;
-  }
-  return gains;
-}
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
                        const std::string& dir, const std::vector<std::string>& overrides) {
@@ -445,27 +441,44 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   s.model = ExistingFile(r, "model", dir, DefaultModelPath());
   s.mass = r.OptionalNumber("mass", 0.0, 1000.0, /*lo_open=*/true);
   s.controller_mass = r.OptionalNumber("controller_mass", 0.0, 1000.0, true);
-  s.controller = r.Choice("controller", "bsmc", {"bsmc", "smc", "bsc"});
-  s.gains_file = ExistingFile(r, "gains", dir, DefaultGainsPath());
-  YAML::Node go = r.Get("gains_override");
-  if (go.IsDefined()) {
-    MapReader g(ctx, go, "gains_override", root);
-    for (auto it = go.begin(); it != go.end(); ++it) {
-      const std::string k = it->first.Scalar();
-      s.gains_override[k] = g.Number(k, 0.0, -1e9, 1e9);
+  {
+    YAML::Node n = r.Get("controller");
+    s.controller = r.Choice("controller", "bsmc", {"bsmc", "smc", "bsc"});
+    ControlLaw law = ControlLaw::kBsmc;
+    if (!ParseControlLaw(s.controller, &law)) r.Fail("controller", n, "unknown controller");
+    s.gains = Gains::Default(law);
+    YAML::Node gn = r.Get("gains");
+    s.gains_file = ExistingFile(r, "gains", dir, "");
+    if (!s.gains_file.empty()) {
+      std::string error;
+      if (!LoadGainsFile(s.gains_file, law, &s.gains, &error)) r.Fail("gains", gn, error);
+      if (s.gains.law() != law) {
+        r.Fail("gains", gn, std::string("the gains file is for controller '") +
+                                ToString(s.gains.law()) + "', the scenario says '" +
+                                s.controller + "'");
+      }
     }
-    g.Finish();
+    // Switching functions, then inline overrides, on top of the file.
+    for (const auto& [k, v] : ReadSwitching(r)) {
+      const std::string error = s.gains.Apply({{k, v}});
+      if (!error.empty()) r.Fail("switching", root["switching"], error);
+    }
+    YAML::Node go = r.Get("gains_override");
+    if (go.IsDefined()) {
+      MapReader g(ctx, go, "gains_override", root);
+      for (auto it = go.begin(); it != go.end(); ++it) {
+        const std::string k = it->first.Scalar();
+        YAML::Node v = g.Get(k);
+        if (!v.IsDefined()) continue;
+        const std::string error = s.gains.Apply({{k, ScalarText(g, k, v)}});
+        if (!error.empty()) g.Fail(k, v, error);
+      }
+      g.Finish();
+    }
+    const std::string error = s.gains.Validate();
+    if (!error.empty()) r.Fail(go.IsDefined() ? "gains_override" : "gains", go, error);
   }
-  YAML::Node sw = r.Get("switching");
-  if (sw.IsDefined()) {
-    MapReader w(ctx, sw, "switching", root);
-    s.switching_x = ReadSwitching(w, "x", s.switching_x);
-    s.switching_y = ReadSwitching(w, "y", s.switching_y);
-    s.switching_z = ReadSwitching(w, "z", s.switching_z);
-    s.switching_attitude = ReadSwitching(w, "attitude", s.switching_attitude);
-    w.Finish();
-  }
-  s.trajectory = ReadTrajectory(r);
+  ReadTrajectory(r, &s);
   s.seed = static_cast<unsigned long long>(
       r.Integer("seed", 1, 0, std::numeric_limits<long long>::max()));
   s.wind = ReadWind(r, dir, s.seed);
@@ -477,6 +490,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   s.duration = r.Number("duration", 20.0, 0.0, 36000.0, true);
   s.dt = r.Number("dt", 1e-3, 1e-6, 0.05);
   if (s.duration / s.dt > 1e8) r.Fail("duration", root["duration"], "more than 1e8 steps");
+  s.wind.duration = std::max(s.wind.duration, s.duration + 1.0);  // Dryden table covers the run
   s.integrator = r.Choice("integrator", "rk4", {"rk4", "euler"});
   YAML::Node init = r.Get("initial");
   if (init.IsDefined()) {
@@ -513,16 +527,6 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
     f.Finish();
   }
   r.Finish();
-
-  // Gains overrides must name gains the file has.
-  const auto gains = ReadGainsFile(s.gains_file);
-  for (const auto& [k, v] : s.gains_override) {
-    if (gains.count(k) == 0) {
-      std::string list;
-      for (const auto& [name, value] : gains) list += (list.empty() ? "" : ", ") + name;
-      ctx.Fail(go[k], go, "gains_override." + k, "unknown gain (the gains file has: " + list + ")");
-    }
-  }
 
   YAML::Emitter out;
   out << root;

@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include "controller/airframe.h"
+#include "controller/gains.h"
 #include "controller/wind.h"
 
 namespace quadsim {
@@ -25,28 +26,6 @@ namespace quadsim {
 // Bad user input (scenario file, override, referenced file). what() is the full message.
 struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-// Switching function of one sliding-mode loop (SPEC §5): sign(δ), sat(δ/Φ) or tanh(δ/Φ).
-struct SwitchingSpec {
-  std::string function = "sat";  // sign | sat | tanh
-  double boundary = 0.1;         // Φ, boundary-layer width (units of δ); > 0
-};
-
-// The reference trajectory. Which fields apply depends on `type`; defaults are the thesis's
-// §5.3 trajectories (see the README for each type's parameters).
-struct TrajectorySpec {
-  std::string type = "setpoint";  // setpoint | circle | eight | helix | waypoints
-  // setpoint: target [m]. circle/eight/helix: centre (helix: start of the axis) [m].
-  Eigen::Vector3d position = Eigen::Vector3d(2, 2, 4);
-  double psi = 0.0;        // rad, desired yaw (constant)
-  double radius = 0.5;     // m, circle radius
-  double omega = 0.0;      // rad/s, angular rate (circle π/20, eight 1, helix 0.05)
-  Eigen::Vector2d amplitude = Eigen::Vector2d(1.0, 0.5);  // m, eight: X and Y amplitudes
-  double climb_rate = 0.3;  // m/s, helix: dZ/dt
-  // waypoints: points [m] reached at times [s] (first time 0), minimum-jerk segments.
-  std::vector<Eigen::Vector3d> points;
-  std::vector<double> times;
 };
 
 // Video options (the render engineer's VideoWriter/Renderer consume them).
@@ -76,12 +55,14 @@ struct Scenario {
   std::optional<double> mass;             // kg, overrides the airframe body mass
   std::optional<double> controller_mass;  // kg, mass the controller believes (default: true)
   std::string controller = "bsmc";        // bsmc | smc | bsc
-  std::string gains_file;                 // path of a flat key: value gains file
-  std::map<std::string, double> gains_override;  // inline gain overrides
-  // Switching functions per loop: x, y, z (position/height) and attitude (φ, θ, ψ).
-  SwitchingSpec switching_x, switching_y, switching_z;
-  SwitchingSpec switching_attitude{"sign", 0.1};
-  TrajectorySpec trajectory;
+  std::string gains_file;                 // gains file used ("" = the law's built-in defaults)
+  // The resolved gains: the law's defaults (thesis Table 5-2 for bsmc), then the gains file,
+  // then `switching`, then `gains_override`. Studies may edit them before RunScenario.
+  Gains gains = Gains::BsmcThesis();
+  std::string trajectory = "setpoint";    // setpoint | circle | eight | helix | waypoints
+  // Parameters for MakeTrajectory (controller/trajectories.h), as text; unset keep the
+  // thesis's defaults.
+  std::map<std::string, std::string> trajectory_params;
   WindConfig wind;
   ActuationMode actuation = ActuationMode::kIdeal;
   double duration = 20.0;         // s
@@ -109,9 +90,6 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 // Same, from YAML text; relative paths resolve against `dir`, messages name `file`.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
                        const std::string& dir, const std::vector<std::string>& overrides = {});
-
-// Reads a flat "key: number" gains file; throws ScenarioError naming the file, line and key.
-std::map<std::string, double> ReadGainsFile(const std::string& path);
 
 }  // namespace quadsim
 

@@ -1,0 +1,450 @@
+// Differential tests of the MuJoCo plant (plugin/quad_model.cc + models/quadrotor.xml) against
+// the independent analytic plant (controller/analytic_plant.cc), a native MuJoCo motor and the
+// BLDC ODE's own solution.
+//
+// Tolerances. Both plants integrate the same ODE with classic RK4 at dt = 1e-3 s, MuJoCo on
+// (position, quaternion), the analytic plant on (position, ZYX Euler angles). Each has a global
+// error O(dt^4) ~ 1e-12 x (a derivative scale of order 1-10 for these 5 s runs), so any gap
+// above 1e-6 m / 1e-6 rad means a modelling difference, not round-off; measured gaps are
+// ~1e-12. MuJoCo's semi-implicit Euler is first order: its gap to RK4 is O(dt) (measured
+// 4.5e-3 m after 5 s of +X drift at dt = 1e-3), so Euler runs are checked with a stated bound
+// AND by first-order convergence (halving dt halves the gap), which a modelling error would not
+// show.
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "controller/wind.h"
+#include "tests/test_plugin_common.h"
+
+namespace quadsim {
+namespace {
+
+using testing_util::DataPtr;
+using testing_util::FlyLockStep;
+using testing_util::IdealCommand;
+using testing_util::LockStepResult;
+using testing_util::ModelPath;
+using testing_util::MujocoTest;
+
+constexpr double kRk4PositionTol = 1e-6;  // m, see the file comment
+constexpr double kRk4AngleTol = 1e-6;     // rad
+constexpr int kSteps5s = 5000;            // 5 s at dt = 1e-3
+
+struct OpenLoopCase {
+  const char* name;
+  Eigen::Vector4d omega;  // rad/s, rotors 1..4
+};
+
+std::vector<OpenLoopCase> OpenLoopCases() {
+  return {
+      {"hover", Eigen::Vector4d(287, 287, 287, 287)},
+      // Omega3 > Omega1: nose-down pitch (theta > 0), thrust tilts towards +X (thesis 3.10).
+      {"drift_x", Eigen::Vector4d(286.99, 287, 287.01, 287)},
+      // Omega2 > Omega4: roll phi < 0, thrust tilts towards +Y.
+      {"drift_y", Eigen::Vector4d(287, 287.01, 287, 286.99)},
+      // Omega1 = Omega3 up, Omega2 = Omega4 down: tau_psi > 0, yaw grows.
+      {"yaw", Eigen::Vector4d(287.05, 286.95, 287.05, 286.95)},
+  };
+}
+
+class OpenLoopTest : public MujocoTest,
+                     public ::testing::WithParamInterface<std::tuple<int, int>> {};
+
+TEST_P(OpenLoopTest, MatchesAnalyticPlant) {
+  const int integrator = std::get<0>(GetParam());
+  const OpenLoopCase c = OpenLoopCases()[std::get<1>(GetParam())];
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMass(1.0);  // the thesis's open-loop checks (3.10) fly 1 kg at 287 rad/s
+  quad->mutable_model()->opt.integrator = integrator;
+  ASSERT_DOUBLE_EQ(quad->airframe().mass, 1.0);
+  const State x0;
+  const LockStepResult r = FlyLockStep(*quad, x0, c.omega, IdealCommand(c.omega), kSteps5s);
+  SCOPED_TRACE(c.name);
+  if (integrator == mjINT_RK4) {
+    EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+    EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+    EXPECT_LT((r.mujoco.v_W - r.analytic.v_W).norm(), 1e-6);  // m/s, same argument
+    EXPECT_LT((r.mujoco.w_B - r.analytic.w_B).norm(), 1e-6);  // rad/s
+  } else {
+    // Semi-implicit Euler: O(dt) gap. Bound: 1e-2 m, about twice the largest measured gap
+    // (drift_x, 4.5e-3 m); convergence checked below.
+    EXPECT_LT(r.max_position_gap, 1e-2);
+    EXPECT_LT(r.max_angle_gap, 1e-3);
+    if (r.max_position_gap > 1e-7) {
+      auto fine = quad->Clone();
+      fine->mutable_model()->opt.timestep = 5e-4;
+      const LockStepResult rf = FlyLockStep(*fine, x0, c.omega, IdealCommand(c.omega), 2 * kSteps5s);
+      const double gap = (r.mujoco.p_W - r.analytic.p_W).norm();
+      const double gap_fine = (rf.mujoco.p_W - rf.analytic.p_W).norm();
+      // first order: ratio 2 up to O(dt) corrections; 1.8..2.2 leaves 10 % for them.
+      EXPECT_NEAR(gap / gap_fine, 2.0, 0.2) << gap << " vs " << gap_fine;
+    }
+  }
+  // The physics of SPEC §3 itself (both plants could share a sign error otherwise).
+  const State& s = r.mujoco;
+  if (std::string(c.name) == "hover") {
+    // 4 K_T 287^2 = 9.8323 N vs 9.81 N: a slow climb a = 0.0223 m/s^2 -> z(5 s) = 0.279 m.
+    EXPECT_NEAR(s.p_W.z(), 0.5 * (4 * 2.9842e-5 * 287.0 * 287.0 - 9.81) * 25.0, 1e-3);
+    EXPECT_LT(s.p_W.head<2>().norm(), 1e-9);
+  } else if (std::string(c.name) == "drift_x") {
+    EXPECT_GT(s.p_W.x(), 1.0);
+    EXPECT_GT(s.euler.y(), 0.1);
+    EXPECT_LT(std::abs(s.p_W.y()), 1e-3);
+  } else if (std::string(c.name) == "drift_y") {
+    EXPECT_GT(s.p_W.y(), 1.0);
+    EXPECT_LT(s.euler.x(), -0.1);
+    EXPECT_LT(std::abs(s.p_W.x()), 1e-3);
+  } else {
+    EXPECT_GT(s.euler.z(), 0.1);
+    EXPECT_LT(s.p_W.head<2>().norm(), 1e-6);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    IntegratorsAndCases, OpenLoopTest,
+    ::testing::Combine(::testing::Values(static_cast<int>(mjINT_EULER), static_cast<int>(mjINT_RK4)),
+                       ::testing::Range(0, 4)),
+    [](const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
+      return std::string(std::get<0>(info.param) == mjINT_RK4 ? "RK4_" : "Euler_") +
+             OpenLoopCases()[std::get<1>(info.param)].name;
+    });
+
+// Unequal rotors (Omega_r = 4 * 20 = 80 rad/s) and a nonzero body rate exercise (3.26).
+TEST_F(MujocoTest, GyroscopicTorqueMatchesAnalytic) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMass(1.0);
+  State x0;
+  x0.p_W = Eigen::Vector3d(0, 0, 5);
+  x0.w_B = Eigen::Vector3d(0.4, -0.3, 0.2);  // rad/s
+  const Eigen::Vector4d omega(307, 267, 307, 267);
+  const LockStepResult r = FlyLockStep(*quad, x0, omega, IdealCommand(omega), 2000);
+  EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+  EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+  EXPECT_LT((r.mujoco.w_B - r.analytic.w_B).norm(), 1e-6);
+  // The test can fail: without the gyroscopic term the analytic plant ends far away.
+  Airframe no_gyro = quad->airframe();
+  no_gyro.j_r = 0.0;
+  AnalyticPlant plant(no_gyro);
+  PlantState x;
+  x.body = x0;
+  const ActuatorCommand u = IdealCommand(omega);
+  for (int k = 0; k < 2000; ++k) plant.StepRK4(k * 1e-3, 1e-3, u, &x);
+  EXPECT_GT((x.body.w_B - r.mujoco.w_B).norm(), 1e-2);
+}
+
+// The gyroscopic torque on the MuJoCo side alone: one step's angular acceleration against
+// (3.26) by hand.
+TEST_F(MujocoTest, GyroscopicTermByHand) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  const mjModel* m = quad->model();
+  DataPtr d(mj_makeData(m));
+  State x0;
+  x0.w_B = Eigen::Vector3d(0.5, -0.25, 0.0);
+  const Eigen::Vector4d omega(300, 300, 340, 340);  // Omega_r = 300 - 300 + 340 - 340 = 0
+  SetInitialState(*quad, x0, Eigen::Vector4d(310, 300, 310, 300), d.get());  // Omega_r = 20
+  mj_forward(m, d.get());
+  const double j_r = 2.8385e-5, omega_r = 20.0;
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 3], -j_r * omega_r * x0.w_B.y(), 1e-15);
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 4], j_r * omega_r * x0.w_B.x(), 1e-15);
+  EXPECT_EQ(d->qfrc_passive[quad->qvel_adr() + 5], 0.0);
+  (void)omega;
+}
+
+// A fast gust (2 rad/s) checks that the wind sees each RK4 stage's time; the thesis gust too.
+TEST_F(MujocoTest, GustMatchesAnalytic) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  for (double w : {2.0, 0.1}) {
+    WindConfig cfg;
+    cfg.type = "gust";
+    cfg.amplitude = Eigen::Vector3d(2, 3, 5);  // m/s^2, the thesis's largest wind
+    cfg.omega = w;
+    cfg.phase = Eigen::Vector3d(0.3, -1.0, 0.0);
+    std::string err;
+    auto wind = cfg.Make(&err);
+    ASSERT_TRUE(wind) << err;
+    State x0;
+    x0.p_W = Eigen::Vector3d(0, 0, 2);
+    const Eigen::Vector4d omega = Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
+    const LockStepResult r = FlyLockStep(*quad, x0, omega, IdealCommand(omega), kSteps5s, wind.get());
+    SCOPED_TRACE(w);
+    EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+    EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+    // ... and the wind did something (hover thrust cancels gravity exactly).
+    EXPECT_GT((r.mujoco.p_W - x0.p_W).norm(), 0.5);
+  }
+}
+
+// A constant wind pushes exactly m*D: hover thrust, D = (1, -2, 0.5) -> p = 1/2 D t^2.
+TEST_F(MujocoTest, ConstantWindIsAnAcceleration) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor_payload.xml"));  // COM below the origin
+  WindConfig cfg;
+  cfg.type = "constant";
+  cfg.amplitude = Eigen::Vector3d(1, -2, 0.5);
+  std::string err;
+  auto wind = cfg.Make(&err);
+  ASSERT_TRUE(wind) << err;
+  const Eigen::Vector4d omega = Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
+  const LockStepResult r = FlyLockStep(*quad, State(), omega, IdealCommand(omega), 2000, wind.get());
+  // applied at the COM: no torque, so no rotation and an exact parabola (RK4 is exact for it)
+  EXPECT_LT(r.mujoco.euler.norm(), 1e-12);
+  EXPECT_LT((r.mujoco.p_W - 0.5 * cfg.amplitude * 4.0).norm(), 1e-9);
+}
+
+// --- BLDC mode
+
+// Fine RK4 reference of the scalar ODE (3.42), dt = 1e-5 s (error ~ 1e-20 x derivatives).
+double MotorReference(const MotorParams& p, double omega0, double v, double t_end) {
+  const double h = 1e-5;
+  double w = omega0;
+  const int n = static_cast<int>(std::lround(t_end / h));
+  for (int k = 0; k < n; ++k) {
+    const double k1 = p.OmegaDot(w, v), k2 = p.OmegaDot(w + 0.5 * h * k1, v);
+    const double k3 = p.OmegaDot(w + 0.5 * h * k2, v), k4 = p.OmegaDot(w + h * k3, v);
+    w += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return w;
+}
+
+class BldcTest : public MujocoTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(BldcTest, VoltageStepFollowsMotorOde) {
+  const int integrator = GetParam();
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMode(ActuationMode::kBldc);
+  quad->mutable_model()->opt.integrator = integrator;
+  const mjModel* m = quad->model();
+  const MotorParams motor = quad->airframe().motor;
+  DataPtr d(mj_makeData(m));
+  State x0;
+  x0.p_W.z() = 100.0;
+  const double w0 = 200.0;  // rad/s
+  SetInitialState(*quad, x0, Eigen::Vector4d::Constant(w0), d.get());
+  const double v_step = motor.SteadyVoltage(351.1);  // V, hover at 1.5 kg
+  ActuatorCommand u;
+  u.u.setConstant(v_step);
+  WriteCommand(*quad, u, d.get());
+  // Euler: first order, local error dt^2/2 |Omega''| <= 0.5e-6 * (|dOmega/dt| / 0.068 s)
+  // ~ 1e-2 rad/s early on; 0.1 rad/s bounds the accumulated gap. RK4: O(dt^4), 1e-6 rad/s.
+  const double tol = integrator == mjINT_RK4 ? 1e-6 : 0.1;
+  for (double t_check : {0.05, 0.2}) {
+    while (d->time < t_check - 1e-9) mj_step(m, d.get());
+    const double ref = MotorReference(motor, w0, v_step, t_check);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(ReadRotorSpeeds(*quad, d.get())[i], ref, tol) << t_check;
+  }
+  // Steady state: 1.5 s = 22 time constants after the step.
+  while (d->time < 1.5 - 1e-9) mj_step(m, d.get());
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ReadRotorSpeeds(*quad, d.get())[i], 351.1, 1e-6);
+}
+
+// Saturation: V above V_max acts as V_max, whose steady speed is Omega_max; the state never
+// leaves [0, Omega_max]. Zero voltage spins down to 0 and stays (projection at the bound).
+TEST_P(BldcTest, SpeedStaysInRange) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMode(ActuationMode::kBldc);
+  quad->mutable_model()->opt.integrator = GetParam();
+  const mjModel* m = quad->model();
+  const double omega_max = quad->airframe().omega_max;
+  EXPECT_NEAR(quad->airframe().VMax(), 96.6, 0.05);  // SPEC §3
+  DataPtr d(mj_makeData(m));
+  State x0;
+  x0.p_W.z() = 100.0;
+  SetInitialState(*quad, x0, Eigen::Vector4d(0, 100, omega_max - 50, omega_max), d.get());
+  ActuatorCommand u;
+  u.u << 500.0, 0.0, 96.6, -3.0;  // V: over the limit, zero, ~V_max, negative (acts as 0)
+  WriteCommand(*quad, u, d.get());
+  double max_seen = 0.0, min_seen = 1e9;
+  for (int k = 0; k < 2000; ++k) {
+    mj_step(m, d.get());
+    const Eigen::Vector4d w = ReadRotorSpeeds(*quad, d.get());
+    max_seen = std::max(max_seen, w.maxCoeff());
+    min_seen = std::min(min_seen, w.minCoeff());
+  }
+  const Eigen::Vector4d w = ReadRotorSpeeds(*quad, d.get());
+  EXPECT_LE(max_seen, omega_max + 1e-9);
+  EXPECT_GE(min_seen, 0.0);
+  EXPECT_NEAR(w[0], omega_max, 0.5);  // steady speed at V_max is Omega_max: it creeps to it
+  EXPECT_EQ(w[1], 0.0);
+  EXPECT_EQ(w[3], 0.0);
+}
+
+// The whole bldc plant (motor states + rigid body) against the analytic plant in bldc mode.
+TEST_P(BldcTest, FlightMatchesAnalyticPlant) {
+  if (GetParam() != mjINT_RK4) GTEST_SKIP() << "Euler vs RK4 is covered by OpenLoopTest";
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMode(ActuationMode::kBldc);
+  const MotorParams& motor = quad->airframe().motor;
+  State x0;
+  x0.w_B = Eigen::Vector3d(0.1, 0.0, -0.1);
+  ActuatorCommand u;
+  u.u << motor.SteadyVoltage(360), motor.SteadyVoltage(350), motor.SteadyVoltage(352),
+      motor.SteadyVoltage(349);
+  const LockStepResult r =
+      FlyLockStep(*quad, x0, Eigen::Vector4d::Constant(351.0), u, 3000);
+  EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+  EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+  EXPECT_LT((r.omega_mujoco - r.omega_analytic).norm(), 1e-6);  // rad/s
+  EXPECT_NEAR(r.omega_mujoco[0], 360.0, 1e-3);  // 3 s = 44 time constants
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, BldcTest,
+                         ::testing::Values(static_cast<int>(mjINT_EULER),
+                                           static_cast<int>(mjINT_RK4)),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == mjINT_RK4 ? "RK4" : "Euler");
+                         });
+
+// --- The rotor actuator against a native MuJoCo motor with the same gear.
+
+// Two identical bodies, same pose, no contacts: "quadrotor" with quadsim rotors (J_r = 0 so the
+// plugin adds only the actuator forces), "twin" with <motor> actuators fed ctrl = K_T * s_i.
+std::string TwinModel() {
+  std::string sites, rotors, motors;
+  const char* pos[4] = {"0.5 0 0", "0 -0.5 0", "-0.5 0 0", "0 0.5 0"};
+  const char* yaw[4] = {"0.0108303733", "-0.0108303733", "0.0108303733", "-0.0108303733"};
+  std::string quad_sites, twin_sites;
+  for (int i = 0; i < 4; ++i) {
+    const std::string n = std::to_string(i + 1);
+    quad_sites += "<site name=\"rotor" + n + "\" pos=\"" + pos[i] + "\"/>";
+    twin_sites += "<site name=\"twin" + n + "\" pos=\"" + pos[i] + "\"/>";
+    rotors += "<general name=\"rotor" + n + "\" site=\"rotor" + n + "\" gear=\"0 0 1 0 0 " + yaw[i] +
+              "\" dyntype=\"user\" gaintype=\"user\" biastype=\"user\"/>";
+    motors += "<motor name=\"twin" + n + "\" site=\"twin" + n + "\" gear=\"0 0 1 0 0 " + yaw[i] +
+              "\"/>";
+  }
+  const std::string body_inertial =
+      "<inertial pos=\"0 0 0\" mass=\"1.5\" diaginertia=\"3.8278e-3 3.8278e-3 7.1345e-4\"/>";
+  return "<mujoco><option timestep=\"0.001\"/><size nuserdata=\"1\"/>"
+         "<custom><numeric name=\"quadsim_j_r\" data=\"0\"/></custom><worldbody>"
+         "<body name=\"quadrotor\" pos=\"0 0 1\"><freejoint/>" + body_inertial + quad_sites +
+         "</body><body name=\"twin\" pos=\"0 0 1\"><freejoint/>" + body_inertial + twin_sites +
+         "</body></worldbody><actuator>" + motors + rotors + "</actuator></mujoco>";
+}
+
+// Sets the twin's motor forces from the quadrotor's rotor state at every integrator stage.
+class TwinHook : public ControlHook {
+ public:
+  explicit TwinHook(const QuadModel* q) : q_(q) {}
+  void Control(const mjModel*, mjData* d) override {
+    const Eigen::Vector4d w = ReadRotorSpeeds(*q_, d);
+    const double k_t = q_->airframe().k_t;
+    for (int i = 0; i < 4; ++i) {
+      const double s = q_->airframe().mode == ActuationMode::kBldc
+                           ? w[i] * w[i]
+                           : d->ctrl[q_->actuator_ids()[i]];
+      d->ctrl[i] = k_t * s;  // the twin's motors are actuators 0..3
+    }
+  }
+
+ private:
+  const QuadModel* q_;
+};
+
+class NativeMotorTest : public MujocoTest,
+                        public ::testing::WithParamInterface<std::tuple<int, bool>> {};
+
+TEST_P(NativeMotorTest, RotorEqualsMotor) {
+  auto quad = QuadModel::LoadString(TwinModel(), "twin model");
+  quad->mutable_model()->opt.integrator = std::get<0>(GetParam());
+  const bool bldc = std::get<1>(GetParam());
+  if (bldc) quad->SetMode(ActuationMode::kBldc);
+  const mjModel* m = quad->model();
+  ASSERT_EQ(m->nu, 8);
+  DataPtr d(mj_makeData(m));
+  TwinHook hook(quad.get());
+  RunContext ctx;
+  ctx.quad = quad.get();
+  ctx.hook = &hook;
+  AttachContext(d.get(), &ctx);
+  State x0;
+  x0.p_W = Eigen::Vector3d(0, 0, 1);
+  SetInitialState(*quad, x0, Eigen::Vector4d(350, 352, 349, 351), d.get());
+  if (!bldc) {
+    const ActuatorCommand u = IdealCommand(Eigen::Vector4d(355, 350, 345, 352));
+    WriteCommand(*quad, u, d.get());
+  } else {
+    const MotorParams& p = quad->airframe().motor;
+    ActuatorCommand u;
+    u.u << p.SteadyVoltage(360), p.SteadyVoltage(340), p.SteadyVoltage(350), p.SteadyVoltage(355);
+    WriteCommand(*quad, u, d.get());
+  }
+  const int q_adr = quad->qpos_adr();
+  const int t_adr = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "twin")]];
+  for (int k = 0; k < 2000; ++k) mj_step(m, d.get());
+  // Identical arithmetic on identical bodies: equal to round-off (1e-12 m / 1e-12 quaternion);
+  // the run moves the bodies by metres and radians, so a modelling difference would show.
+  double moved = 0.0;
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_NEAR(d->qpos[q_adr + j], d->qpos[t_adr + j], 1e-12) << "qpos " << j;
+    moved += std::abs(d->qpos[q_adr + j] - m->qpos0[q_adr + j]);
+  }
+  EXPECT_GT(moved, 0.1);
+  ExpectNoDataWarnings(d.get());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    IntegratorsAndModes, NativeMotorTest,
+    ::testing::Combine(::testing::Values(static_cast<int>(mjINT_EULER), static_cast<int>(mjINT_RK4)),
+                       ::testing::Bool()),
+    [](const ::testing::TestParamInfo<std::tuple<int, bool>>& info) {
+      return std::string(std::get<0>(info.param) == mjINT_RK4 ? "RK4_" : "Euler_") +
+             (std::get<1>(info.param) ? "bldc" : "ideal");
+    });
+
+// --- The control callback and the context.
+
+class CountingHook : public ControlHook {
+ public:
+  void Control(const mjModel*, mjData* d) override { times.push_back(d->time); }
+  std::vector<double> times;
+};
+
+TEST_F(MujocoTest, ControlHookRunsAtEveryRk4Stage) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  const mjModel* m = quad->model();
+  DataPtr d(mj_makeData(m));
+  CountingHook hook;
+  RunContext ctx;
+  ctx.quad = quad.get();
+  ctx.hook = &hook;
+  AttachContext(d.get(), &ctx);
+  EXPECT_EQ(GetContext(d.get()), &ctx);
+  mj_step(m, d.get());
+  // RK4 stages at t, t + h/2, t + h/2, t + h.
+  ASSERT_EQ(hook.times.size(), 4u);
+  EXPECT_DOUBLE_EQ(hook.times[0], 0.0);
+  EXPECT_DOUBLE_EQ(hook.times[1], 0.0005);
+  EXPECT_DOUBLE_EQ(hook.times[2], 0.0005);
+  EXPECT_DOUBLE_EQ(hook.times[3], 0.001);
+  // Without a context nothing is called and nothing breaks.
+  AttachContext(d.get(), nullptr);
+  mj_step(m, d.get());
+  EXPECT_EQ(hook.times.size(), 4u);
+}
+
+// ReadState and SetInitialState are inverse, including the COM offset of a payload.
+TEST_F(MujocoTest, StateRoundTripWithComOffset) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor_payload.xml"));
+  DataPtr d(mj_makeData(quad->model()));
+  State x;
+  x.p_W = Eigen::Vector3d(1, -2, 3);
+  x.v_W = Eigen::Vector3d(0.1, 0.2, -0.3);
+  x.w_B = Eigen::Vector3d(0.4, -0.5, 0.6);
+  x.euler = Eigen::Vector3d(0.3, -0.2, 2.5);
+  SetInitialState(*quad, x, Eigen::Vector4d::Zero(), d.get());
+  const State y = ReadState(*quad, d.get());
+  EXPECT_LT((y.p_W - x.p_W).norm(), 1e-14);
+  EXPECT_LT((y.v_W - x.v_W).norm(), 1e-14);
+  EXPECT_LT((y.w_B - x.w_B).norm(), 1e-14);
+  EXPECT_LT((y.euler - x.euler).norm(), 1e-14);
+  // p_W is MuJoCo's own subtree COM, v_W its COM velocity.
+  mj_forward(quad->model(), d.get());
+  const int b = quad->body_id();
+  EXPECT_LT((Eigen::Vector3d(d->subtree_com + 3 * b) - x.p_W).norm(), 1e-14);
+}
+
+}  // namespace
+}  // namespace quadsim
