@@ -29,6 +29,10 @@ using AddCommandFn = void (*)(CLI::App& app, int* exit_code);
 
 // quadsim run SCENARIO.yaml [--out DIR] [--no-video] [--set key=value ...] [--quiet]
 void AddRunCommand(CLI::App& app, int* exit_code);
+// quadsim sweep SWEEP.yaml / compare / tune TUNE.yaml (studies, apps/cmd_{sweep,compare,tune}.cc)
+void AddSweepCommand(CLI::App& app, int* exit_code);
+void AddCompareCommand(CLI::App& app, int* exit_code);
+void AddTuneCommand(CLI::App& app, int* exit_code);
 
 // True when stderr is a terminal (progress and summaries are shown only then).
 bool StderrIsTerminal();

@@ -10,6 +10,9 @@ namespace {
 // Every subcommand, in the order `quadsim --help` lists them.
 constexpr quadsim::AddCommandFn kCommands[] = {
     quadsim::AddRunCommand,
+    quadsim::AddSweepCommand,
+    quadsim::AddCompareCommand,
+    quadsim::AddTuneCommand,
 };
 
 }  // namespace
