@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -29,6 +30,14 @@ void AppendNumber(std::string* out, double v) {
   char buf[32];
   auto res = std::to_chars(buf, buf + sizeof buf, v);
   out->append(buf, res.ptr);
+}
+
+// Short text for a number in a gnuplot script or title (6 significant digits, no NaN).
+std::string FormatShort(double v) {
+  if (!std::isfinite(v)) return "0";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 std::string Quote(const std::string& s) {
@@ -127,8 +136,16 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
                                       const Scenario& s) {
   std::vector<std::string> written;
   if (ts.rows() < 2) return written;
-  // Decimated data file for gnuplot (at most ~5000 rows: plenty for a 1200 px wide figure).
-  const std::size_t stride = std::max<std::size_t>(1, ts.rows() / 5000);
+  // The columns the figures use, in the data file's order.
+  const std::vector<std::string> cols = {
+      "t", "x", "y", "z", "phi", "theta", "psi", "x_des", "y_des", "z_des", "phi_des",
+      "theta_des", "psi_des", "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4",
+      "w1_des", "w2_des", "w3_des", "w4_des", "dx", "dy", "dz"};
+  std::vector<int> src;
+  for (const auto& c : cols) src.push_back(ts.Index(c));
+  // At most ~20000 rows: a 1200 px wide panel shows no more, and chattering up to that rate
+  // stays visible (a coarser stride would alias it away).
+  const std::size_t stride = std::max<std::size_t>(1, (ts.rows() + 19999) / 20000);
   const std::string data = TempName((fs::path(dir) / "figures.dat").string());
   {
     std::ofstream out(data);
@@ -136,9 +153,9 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
     std::string buf;
     const std::size_t n = ts.columns.size();
     for (std::size_t r = 0; r < ts.rows(); r += stride) {
-      for (std::size_t c = 0; c < n; ++c) {
+      for (std::size_t c = 0; c < src.size(); ++c) {
         if (c) buf += ' ';
-        const double v = ts.data[r * n + c];
+        const double v = src[c] >= 0 ? ts.data[r * n + src[c]] : NAN;
         if (std::isfinite(v)) {
           AppendNumber(&buf, v);
         } else {
@@ -148,29 +165,79 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
       buf += '\n';
     }
     out << buf;
+    if (!out) throw OutputError(data + ": cannot write the figure data");
   }
   auto col = [&](const std::string& name) {
-    const int i = ts.Index(name);
-    return std::to_string(i + 1);  // gnuplot columns are 1-based
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      if (cols[i] == name) return std::to_string(i + 1);  // gnuplot columns are 1-based
+    }
+    return std::string("0");
+  };
+  // A y range that shows the flight, not only its start-up spikes: the 0.5..99.5 % quantiles
+  // with a margin; when real values fall outside, the panel says so (with the extremes).
+  struct Range {
+    bool clip = false;
+    double lo = 0, hi = 0, min = 0, max = 0;
+  };
+  auto robust = [&](const std::vector<std::string>& names) {
+    std::vector<double> v;
+    for (const auto& name : names) {
+      const int c = ts.Index(name);
+      if (c < 0) continue;
+      for (std::size_t r = 0; r < ts.rows(); ++r) {
+        const double x = ts.At(r, c);
+        if (std::isfinite(x)) v.push_back(x);
+      }
+    }
+    Range out;
+    if (v.size() < 10) return out;
+    std::sort(v.begin(), v.end());
+    out.min = v.front();
+    out.max = v.back();
+    const double q0 = v[v.size() / 200], q1 = v[v.size() - 1 - v.size() / 200];
+    const double span = std::max(q1 - q0, 1e-3 * std::max(std::abs(q0), std::abs(q1)) + 1e-9);
+    out.lo = std::max(q0 - 0.35 * span, out.min);  // no empty band beyond the data
+    out.hi = std::min(q1 + 0.35 * span, out.max);
+    out.clip = out.min < out.lo || out.max > out.hi;
+    return out;
   };
   const char* kActual = "lw 2 lc rgb '#d95f02'";
-  const char* kDesired = "lw 2 dt 2 lc rgb '#1b63c6'";
-  const std::string title_base = s.name + " - " + s.controller + ", " + ToString(s.actuation);
+  const char* kDesired = "lw 2 dt (8,5) lc rgb '#1b63c6'";
+  const std::string title_base = s.name + ": " + s.controller + ", " + ToString(s.actuation) +
+                                 (s.mass ? ", m = " + FormatShort(*s.mass) + " kg" : "");
 
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,900 enhanced font 'Sans,11'\n"
-     << "set datafile missing 'NaN'\nset grid\nset key top right box opaque\n";
+  gp << "set terminal pngcairo size 1200,900 enhanced font 'Sans,12'\n"
+     << "set datafile missing 'NaN'\n"
+     << "set grid lc rgb '#c8c8c8' lw 1\n"
+     << "set key outside right top vertical box opaque spacing 1.5 width 1\n"
+     << "set lmargin 12\nset rmargin 21\n"
+     << "set offsets 0, 0, graph 0.08, graph 0.08\n"
+     << "set xrange [0:" << FormatShort(ts.At(ts.rows() - 1, ts.Index("t"))) << "]\n";
   std::vector<std::pair<std::string, std::string>> renames;  // tmp -> final
   auto multi = [&](const std::string& file, const std::string& title,
-                   const std::vector<Panel>& panels) {
+                   const std::vector<Panel>& panels, bool robust_range) {
     const std::string final_path = (fs::path(dir) / file).string();
     const std::string tmp = TempName(final_path);
     renames.emplace_back(tmp, final_path);
     gp << "set output " << Quote(tmp) << "\n"
-       << "set multiplot layout " << panels.size() << ",1 title " << Quote(title) << "\n";
+       << "set multiplot layout " << panels.size() << ",1 title " << Quote(title)
+       << " font 'Sans,14'\n";
     for (std::size_t i = 0; i < panels.size(); ++i) {
       gp << "set ylabel " << Quote(panels[i].ylabel) << "\n";
       gp << "set xlabel " << (i + 1 == panels.size() ? Quote("time t [s]") : "''") << "\n";
+      gp << "unset label\n";
+      std::vector<std::string> names;
+      for (const auto& c : panels[i].curves) names.push_back(c.column);
+      const Range rg = robust_range ? robust(names) : Range{};
+      if (rg.clip) {
+        gp << "set yrange [" << FormatShort(rg.lo) << ":" << FormatShort(rg.hi) << "]\n"
+           << "set label 1 " << Quote("clipped; range " + FormatShort(rg.min) + " .. " +
+                                      FormatShort(rg.max))
+           << " at graph 0.99, graph 0.06 right font 'Sans,10' tc rgb '#555555'\n";
+      } else {
+        gp << "set yrange [*:*]\n";
+      }
       gp << "plot ";
       for (std::size_t k = 0; k < panels[i].curves.size(); ++k) {
         const Curve& c = panels[i].curves[k];
@@ -179,52 +246,73 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
       }
       gp << "\n";
     }
-    gp << "unset multiplot\nunset output\n";
+    gp << "unset multiplot\nunset output\nunset label\nset yrange [*:*]\n";
   };
 
-  multi("position.png", "Position vs reference (" + title_base + ")",
-        {{"X [m]", {{"x", "X", kActual}, {"x_des", "X_{des}", kDesired}}},
-         {"Y [m]", {{"y", "Y", kActual}, {"y_des", "Y_{des}", kDesired}}},
-         {"Z [m]", {{"z", "Z", kActual}, {"z_des", "Z_{des}", kDesired}}}});
-  multi("attitude.png", "Attitude vs desired (" + title_base + ")",
-        {{"roll {/Symbol f} [rad]", {{"phi", "{/Symbol f}", kActual},
-                                     {"phi_des", "{/Symbol f}_{des}", kDesired}}},
-         {"pitch {/Symbol q} [rad]", {{"theta", "{/Symbol q}", kActual},
-                                      {"theta_des", "{/Symbol q}_{des}", kDesired}}},
-         {"yaw {/Symbol y} [rad]", {{"psi", "{/Symbol y}", kActual},
-                                    {"psi_des", "{/Symbol y}_{des}", kDesired}}}});
+  multi("position.png", "Position and reference (" + title_base + ")",
+        {{"X [m]", {{"x_des", "X_{des}", kDesired}, {"x", "X", kActual}}},
+         {"Y [m]", {{"y_des", "Y_{des}", kDesired}, {"y", "Y", kActual}}},
+         {"Z [m]", {{"z_des", "Z_{des}", kDesired}, {"z", "Z", kActual}}}},
+        false);
+  multi("attitude.png", "Attitude and desired attitude (" + title_base + ")",
+        {{"roll {/Symbol f} [rad]", {{"phi_des", "{/Symbol f}_{des}", kDesired},
+                                     {"phi", "{/Symbol f}", kActual}}},
+         {"pitch {/Symbol q} [rad]", {{"theta_des", "{/Symbol q}_{des}", kDesired},
+                                      {"theta", "{/Symbol q}", kActual}}},
+         {"yaw {/Symbol y} [rad]", {{"psi_des", "{/Symbol y}_{des}", kDesired},
+                                    {"psi", "{/Symbol y}", kActual}}}},
+        false);
   multi("controls.png", "Control inputs (" + title_base + ")",
         {{"thrust T [N]", {{"T", "T", kActual}}},
          {"{/Symbol t}_{/Symbol f} [N m]", {{"tau_phi", "{/Symbol t}_{/Symbol f}", kActual}}},
          {"{/Symbol t}_{/Symbol q} [N m]", {{"tau_theta", "{/Symbol t}_{/Symbol q}", kActual}}},
-         {"{/Symbol t}_{/Symbol y} [N m]", {{"tau_psi", "{/Symbol t}_{/Symbol y}", kActual}}}});
+         {"{/Symbol t}_{/Symbol y} [N m]", {{"tau_psi", "{/Symbol t}_{/Symbol y}", kActual}}}},
+        true);
   std::vector<Panel> rotors;
+  const bool ideal = s.actuation == ActuationMode::kIdeal;
   for (int i = 1; i <= 4; ++i) {
     const std::string w = "w" + std::to_string(i);
-    rotors.push_back({"{/Symbol W}_" + std::to_string(i) + " [rad/s]",
-                      {{w, "{/Symbol W}_" + std::to_string(i) + " actual", kActual},
-                       {w + "_des", "{/Symbol W}_" + std::to_string(i) + " desired", kDesired}}});
+    const std::string sym = "{/Symbol W}_" + std::to_string(i);
+    rotors.push_back({sym + " [rad/s]",
+                      {{w + "_des", sym + " desired", kDesired},
+                       {w, sym + (ideal ? " applied" : " actual"), kActual}}});
   }
-  multi("rotors.png", "Rotor speeds, desired and actual (" + title_base + ")", rotors);
+  multi("rotors.png",
+        std::string("Rotor speeds, desired and ") + (ideal ? "applied" : "actual") + " (" +
+            title_base + ")",
+        rotors, true);
   if (s.wind.type != "none") {
-    multi("wind.png", "Disturbance acceleration D (" + s.wind.type + ")",
+    multi("wind.png", "Disturbance acceleration D, " + s.wind.type + " (" + title_base + ")",
           {{"D_x [m/s^2]", {{"dx", "D_x", kActual}}},
            {"D_y [m/s^2]", {{"dy", "D_y", kActual}}},
-           {"D_z [m/s^2]", {{"dz", "D_z", kActual}}}});
+           {"D_z [m/s^2]", {{"dz", "D_z", kActual}}}},
+          false);
   }
   {
     const std::string final_path = (fs::path(dir) / "path3d.png").string();
     const std::string tmp = TempName(final_path);
     renames.emplace_back(tmp, final_path);
-    gp << "set terminal pngcairo size 1000,900 enhanced font 'Sans,11'\n"
+    const std::size_t last = ts.rows() - 1;
+    auto at = [&](const char* name, std::size_t row) { return FormatShort(ts.At(row, ts.Index(name))); };
+    gp << "set terminal pngcairo size 1000,900 enhanced font 'Sans,12'\n"
        << "set output " << Quote(tmp) << "\n"
-       << "set title " << Quote("3D path with reference (" + title_base + ")") << "\n"
-       << "set xlabel 'X [m]'\nset ylabel 'Y [m]'\nset zlabel 'Z [m]' rotate parallel\n"
-       << "set view 60,30\nset ticslevel 0\n"
+       << "set title " << Quote("3D path and reference (" + title_base + ")") << " font 'Sans,14'\n"
+       << "set key inside top left box opaque spacing 1.5\n"
+       << "set lmargin 2\nset rmargin 2\nset offsets 0, 0, 0, 0\nset xrange [*:*]\n"
+       << "set xlabel 'X [m]' offset 0,-1\nset ylabel 'Y [m]' offset 1,-1\n"
+       << "set zlabel 'Z [m]' rotate parallel\n"
+       << "set view 60,35,1.15\nset view equal xy\nset ticslevel 0\n"
        << "splot " << Quote(data) << " using " << col("x_des") << ":" << col("y_des") << ":"
-       << col("z_des") << " with lines " << kDesired << " title 'reference', " << Quote(data)
-       << " using " << col("x") << ":" << col("y") << ":" << col("z") << " with lines "
-       << kActual << " title 'flown'\nunset output\n";
+       << col("z_des") << " with lines " << kDesired << " title 'reference', "
+       << Quote(data) << " using " << col("x") << ":" << col("y") << ":" << col("z")
+       << " with lines " << kActual << " title 'flown', "
+       << "'-' using 1:2:3 with points pt 7 ps 1.8 lc rgb '#1a9850' title 'start', "
+       << "'-' using 1:2:3 with points pt 9 ps 2.2 lc rgb '#1b63c6' title 'reference at end', "
+       << "'-' using 1:2:3 with points pt 7 ps 1.4 lc rgb '#d95f02' title 'end'\n"
+       << at("x", 0) << " " << at("y", 0) << " " << at("z", 0) << "\ne\n"
+       << at("x_des", last) << " " << at("y_des", last) << " " << at("z_des", last) << "\ne\n"
+       << at("x", last) << " " << at("y", last) << " " << at("z", last) << "\ne\n"
+       << "unset output\n";
   }
   const std::string script = TempName((fs::path(dir) / "figures.gp").string());
   {
