@@ -40,46 +40,47 @@ void PrintProgress(const Progress& p) {
   std::fflush(stderr);
 }
 
+// The end-of-run table on stderr (terminal only): status, IAE, rise/settling, rotors, outputs.
 void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::string>& files) {
-  std::printf("\n%s: %s", s.name.c_str(), r.status.c_str());
+  std::fprintf(stderr, "\n%s: %s", s.name.c_str(), r.status.c_str());
   if (r.status_time >= 0) {
-    std::printf(" at t = %.3f s (%s)", r.status_time,
+    std::fprintf(stderr, " at t = %.3f s (%s)", r.status_time,
                 r.metrics.value("status_reason", std::string()).c_str());
   }
-  std::printf("\n\n  %-10s", "");
-  for (int c = 0; c < kNumChannels; ++c) std::printf("%10s", ChannelName(c));
-  std::printf("\n  %-10s", "IAE");
-  for (int c = 0; c < kNumChannels; ++c) std::printf("%10.4f", r.iae[c]);
+  std::fprintf(stderr, "\n\n  %-10s", "");
+  for (int c = 0; c < kNumChannels; ++c) std::fprintf(stderr, "%10s", ChannelName(c));
+  std::fprintf(stderr, "\n  %-10s", "IAE");
+  for (int c = 0; c < kNumChannels; ++c) std::fprintf(stderr, "%10.4f", r.iae[c]);
   const auto& rise = r.metrics["rise_time"];
   const auto& settle = r.metrics["settling_time"];
   if (!rise.empty()) {
-    std::printf("\n  %-10s", "rise [s]");
+    std::fprintf(stderr, "\n  %-10s", "rise [s]");
     for (int c = 0; c < kNumChannels; ++c) {
       const std::string ch = ChannelName(c);
       if (rise.contains(ch)) {
-        std::printf("%10.4f", rise[ch].get<double>());
+        std::fprintf(stderr, "%10.4f", rise[ch].get<double>());
       } else {
-        std::printf("%10s", "-");
+        std::fprintf(stderr, "%10s", "-");
       }
     }
   }
   if (!settle.empty()) {
-    std::printf("\n  %-10s", "settle [s]");
+    std::fprintf(stderr, "\n  %-10s", "settle [s]");
     for (int c = 0; c < kNumChannels; ++c) {
       const std::string ch = ChannelName(c);
       if (settle.contains(ch)) {
-        std::printf("%10.4f", settle[ch].get<double>());
+        std::fprintf(stderr, "%10.4f", settle[ch].get<double>());
       } else {
-        std::printf("%10s", "-");
+        std::fprintf(stderr, "%10s", "-");
       }
     }
   }
-  std::printf("\n\n  peak rotor speed  %.1f rad/s (limit %.1f)\n", r.peak_rotor_speed,
+  std::fprintf(stderr, "\n\n  peak rotor speed  %.1f rad/s (limit %.1f)\n", r.peak_rotor_speed,
               r.metrics["rotor"].value("omega_max", 0.0));
-  std::printf("  simulated %.2f s in %.2f s wall (%.0fx real time)\n", r.t_end, r.wall_time,
+  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.0fx real time)\n", r.t_end, r.wall_time,
               r.real_time_factor);
-  std::printf("\n  outputs:\n");
-  for (const auto& f : files) std::printf("    %s\n", f.c_str());
+  std::fprintf(stderr, "\n  outputs:\n");
+  for (const auto& f : files) std::fprintf(stderr, "    %s\n", f.c_str());
 }
 
 int RunCommand(const RunCliOptions& o) {
@@ -134,6 +135,10 @@ int RunCommand(const RunCliOptions& o) {
 
   std::vector<std::string> files;
   try {
+    if (video && r.frames > 0) {
+      files.push_back(ro.video_path);
+      files.push_back(ro.last_frame_path);
+    }
     const std::string csv = (fs::path(dir) / "timeseries.csv").string();
     WriteTimeSeriesCsv(csv, r.timeseries);
     files.push_back(csv);
@@ -143,15 +148,15 @@ int RunCommand(const RunCliOptions& o) {
     if (s.figures) {
       for (const auto& f : WriteFigures(dir, r.timeseries, s)) files.push_back(f);
     }
-    if (video && r.frames > 0) {
-      files.push_back(ro.video_path);
-      files.push_back(ro.last_frame_path);
-    }
   } catch (const std::exception& e) {
+    // No half-written output: drop what this run wrote (the folder too if it made it).
+    std::error_code ec;
+    for (const auto& f : files) fs::remove(f, ec);
+    cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     return kExitInternal;
   }
-  if (!o.quiet && isatty(STDOUT_FILENO)) PrintSummary(s, r, files);
+  if (show) PrintSummary(s, r, files);
   return kExitOk;
 }
 

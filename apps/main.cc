@@ -2,6 +2,10 @@
 #include <cstdio>
 #include <exception>
 
+extern "C" {
+#include <libavutil/log.h>
+}
+
 #include "apps/cli.h"
 #include "apps/scenario.h"
 
@@ -18,6 +22,8 @@ constexpr quadsim::AddCommandFn kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // libavcodec/libx264 log every encoder's settings to stderr; only errors matter to a user.
+  av_log_set_level(AV_LOG_ERROR);
   CLI::App app{"quadsim: MuJoCo quadrotor simulator with backstepping sliding-mode control"};
   app.require_subcommand(1);
   int exit_code = quadsim::kExitOk;

@@ -38,6 +38,25 @@ std::shared_ptr<const QuadModel> LoadModelCached(const std::string& path) {
   return quad;
 }
 
+// True when some pair of geoms may collide: an explicit <pair>, or two geoms on bodies that can
+// move relative to each other whose contype/conaffinity bits match (MuJoCo's own filter; the
+// shipped quadrotors' geoms are visual only, so only the floor is collidable and nothing can).
+bool ContactPossible(const mjModel* m) {
+  if (m->npair > 0) return true;
+  for (int a = 0; a < m->ngeom; ++a) {
+    for (int b = a + 1; b < m->ngeom; ++b) {
+      const int wa = m->body_weldid[m->geom_bodyid[a]];
+      const int wb = m->body_weldid[m->geom_bodyid[b]];
+      if (wa == wb) continue;  // same rigid body, or both static
+      if ((m->geom_contype[a] & m->geom_conaffinity[b]) ||
+          (m->geom_contype[b] & m->geom_conaffinity[a])) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 // The per-run model: a clone of the file's model with the scenario's mass, mode and integrator.
 std::unique_ptr<QuadModel> MakeModel(const Scenario& s) {
   InstallCallbacks();
@@ -52,6 +71,9 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s) {
   mjModel* m = quad->mutable_model();
   m->opt.timestep = s.dt;
   m->opt.integrator = s.integrator == "euler" ? mjINT_EULER : mjINT_RK4;
+  // Speed, exactly: when no two geoms can ever touch, MuJoCo's collision pass (a quarter of a
+  // step's cost: broadphase with an eigen-decomposition per stage) can only find nothing.
+  if (!ContactPossible(m)) m->opt.disableflags |= mjDSBL_CONTACT;
   return quad;
 }
 
@@ -377,9 +399,21 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     }
 
     const long long n_steps = std::llround(s.duration / s.dt);
-    if (o.keep_timeseries) r.timeseries.data.reserve((n_steps + 1) * Columns().size());
-    std::string mujoco_status;  // a MuJoCo instability warning ends the flight as diverged
-    double mujoco_time = -1.0;
+    // Rows every log_stride steps (log.rate), plus the last one; metrics use every step.
+    const long long log_stride =
+        std::max<long long>(1, std::llround(1.0 / (s.log_rate * s.dt)));
+    const bool ideal = quad->airframe().mode == ActuationMode::kIdeal;
+    if (o.keep_timeseries) {
+      r.timeseries.data.reserve((n_steps / log_stride + 2) * Columns().size());
+    }
+    // Outcomes only the plant side sees: a MuJoCo instability warning (diverged), or the
+    // airframe sinking through the floor without ever lifting off (crashed: it cannot carry
+    // its weight; the shipped airframes' geoms do not collide, so the floor does not stop it,
+    // and the metrics' "Z < 0 after lift-off" never fires).
+    std::string plant_reason;
+    FlightStatus plant_status = FlightStatus::kOk;
+    double plant_time = -1.0;
+    constexpr double kBelowGround = 0.05;  // m, = the metrics' lift-off height
     const int warn0 = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
                       d->warning[mjWARN_BADQVEL].number;
     const long long progress_every = std::max<long long>(1, n_steps / 100);
@@ -401,21 +435,38 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
         // The final state: a first-stage evaluation without a commit (as SimulateAnalytic).
         loop->Compute(t, sample.x, sample.omega, &sample.log);
       }
-      const Eigen::Vector3d wind_a =
-          wind ? wind->Accel_W(t, sample.x.p_W) : Eigen::Vector3d::Zero();
-      if (o.keep_timeseries) AppendRow(sample, wind_a, &r.timeseries.data);
-      metrics.Add(sample);
+      if (ideal) {
+        // Ideal actuation: the speed the plant applies in this step's first stage (the row's
+        // T and tau are first-stage values too), sqrt(max(u_i, 0)), not clipped to Omega_max.
+        for (int i = 0; i < 4; ++i) {
+          sample.omega[i] = sample.log.u[i] > 0.0 ? std::sqrt(sample.log.u[i]) : 0.0;
+        }
+      }
+      metrics.Add(sample);  // every step, whatever the log rate
       if (recorder && sample.x.AllFinite()) recorder->MaybeFrame(t, d, sample);
       r.t_end = t;
       const int warn = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
                        d->warning[mjWARN_BADQVEL].number;
+      bool stop = false;
       if (warn != warn0) {
-        mujoco_status = "MuJoCo reported an unstable simulation (bad qpos/qvel/qacc)";
-        mujoco_time = t;
-        break;
+        plant_status = FlightStatus::kDiverged;
+        plant_reason = "MuJoCo reported an unstable simulation (bad qpos/qvel/qacc)";
+        plant_time = t;
+        stop = true;
+      } else if (sample.x.p_W.z() < -kBelowGround && metrics.status() == FlightStatus::kOk) {
+        plant_status = FlightStatus::kCrashed;
+        plant_reason = "sank below the ground (Z < -0.05 m) without lifting off";
+        plant_time = t;
+        stop = true;
       }
-      if (metrics.status() != FlightStatus::kOk) break;
-      if (o.cancel && o.cancel->load()) break;
+      if (metrics.status() != FlightStatus::kOk) stop = true;
+      if (o.cancel && o.cancel->load()) stop = true;
+      if (o.keep_timeseries && (k % log_stride == 0 || k == n_steps || stop)) {
+        const Eigen::Vector3d wind_a =
+            wind ? wind->Accel_W(t, sample.x.p_W) : Eigen::Vector3d::Zero();
+        AppendRow(sample, wind_a, &r.timeseries.data);
+      }
+      if (stop) break;
       if (o.progress && k % progress_every == 0) {
         Progress p{t, s.duration, recorder ? recorder->frames() : 0,
                    recorder ? recorder->total() : 0, wall()};
@@ -430,10 +481,10 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     r.status = ToString(mr.status);
     r.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
     MetricsResult mr_out = mr;
-    if (!mujoco_status.empty() && mr.status == FlightStatus::kOk) {
-      r.status = ToString(FlightStatus::kDiverged);
-      r.status_time = mujoco_time;
-      mr_out.status_reason = mujoco_status;
+    if (plant_status != FlightStatus::kOk && mr.status == FlightStatus::kOk) {
+      r.status = ToString(plant_status);
+      r.status_time = plant_time;
+      mr_out.status_reason = plant_reason;
     }
     for (int c = 0; c < kNumChannels; ++c) {
       r.iae[c] = mr.channel[c].iae;

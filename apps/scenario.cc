@@ -520,6 +520,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
     s.video.crf = static_cast<int>(v.Integer("crf", s.video.crf, 0, 51));
     v.Finish();
   }
+  YAML::Node logn = r.Get("log");
+  if (logn.IsDefined()) {
+    MapReader l(ctx, logn, "log", root);
+    s.log_rate = l.Number("rate", s.log_rate, 0.0, 1e6, /*lo_open=*/true);
+    l.Finish();
+  }
   YAML::Node figs = r.Get("figures");
   if (figs.IsDefined()) {
     MapReader f(ctx, figs, "figures", root);

@@ -71,6 +71,7 @@ struct Scenario {
   InitialSpec initial;
   VideoSpec video;
   bool figures = true;
+  double log_rate = 1000.0;      // Hz, rows of timeseries.csv (every step when >= 1/dt)
   unsigned long long seed = 1;   // seeds every random element (Dryden wind unless wind.seed)
 
   // The effective scenario (file plus overrides) as YAML text, echoed into metrics.json.
