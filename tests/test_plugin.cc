@@ -2,15 +2,21 @@
 // the independent analytic plant (controller/analytic_plant.cc), a native MuJoCo motor and the
 // BLDC ODE's own solution.
 //
-// Tolerances. Both plants integrate the same ODE with classic RK4 at dt = 1e-3 s, MuJoCo on
-// (position, quaternion), the analytic plant on (position, ZYX Euler angles). Each has a global
-// error O(dt^4) ~ 1e-12 x (a derivative scale of order 1-10 for these 5 s runs), so any gap
-// above 1e-6 m / 1e-6 rad means a modelling difference, not round-off; measured gaps are
-// ~1e-12. MuJoCo's semi-implicit Euler is first order: its gap to RK4 is O(dt) (measured
-// 4.5e-3 m after 5 s of +X drift at dt = 1e-3), so Euler runs are checked with a stated bound
-// AND by first-order convergence (halving dt halves the gap), which a modelling error would not
-// show.
+// Tolerances. The analytic plant integrates (3.40) with classic RK4 on (position, ZYX Euler
+// angles): fourth order (measured: halving h divides its error by 16). MuJoCo's RK4 is fourth
+// order in translation and for rotations about a fixed axis, but only second order when the
+// body rate changes direction (it integrates the quaternion once from the step's start with the
+// mean stage velocity, dropping the commutator term ~ h^3/12 |w x w_dot| per step; see
+// GyroscopicTorqueMatchesAnalytic). For the open-loop 287 rad/s cases the rates stay < 0.3
+// rad/s and that term is < 1e-9 rad, so the RK4 goal of 1e-6 m / 1e-6 rad applies directly and
+// a larger gap is a modelling difference (measured: <= 4e-13 m and 8e-14 rad, printed as
+// [measured]).
+// Attitudes are compared by the angle of R_analytic^T R_mujoco (wrap-free). MuJoCo's Euler is
+// semi-implicit on (qvel, qpos) and explicit on act: first order, so Euler runs are checked by
+// first-order convergence (halving h halves the gap, which a modelling error would not do) or
+// against the matching explicit-Euler recurrence.
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -64,6 +70,9 @@ TEST_P(OpenLoopTest, MatchesAnalyticPlant) {
   const State x0;
   const LockStepResult r = FlyLockStep(*quad, x0, c.omega, IdealCommand(c.omega), kSteps5s);
   SCOPED_TRACE(c.name);
+  std::printf("[measured] open loop %s %s: max gap %.3g m %.3g rad\n",
+              integrator == mjINT_RK4 ? "RK4" : "Euler", c.name, r.max_position_gap,
+              r.max_angle_gap);
   if (integrator == mjINT_RK4) {
     EXPECT_LT(r.max_position_gap, kRk4PositionTol);
     EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
@@ -113,7 +122,20 @@ INSTANTIATE_TEST_SUITE_P(
              OpenLoopCases()[std::get<1>(info.param)].name;
     });
 
-// Unequal rotors (Omega_r = 4 * 20 = 80 rad/s) and a nonzero body rate exercise (3.26).
+// Unequal rotors (Omega_r = 4 * 20 = 80 rad/s) and a nonzero body rate exercise (3.26): the
+// gyroscopic term changes P and Q by ~0.2 rad/s over the run.
+//
+// Tolerance. The yaw reaction of these rotors spins the body up to R = 42 rad/s, and with
+// P, Q != 0 the angular velocity precesses. Here MuJoCo's RK4 is only second order: it
+// integrates the quaternion once, from the step's start, with the RK4-weighted mean of the
+// stages' body rates, which drops the commutator (Magnus) term ~ h^3/12 |w x w_dot| per step.
+// Measured at h = 1e-3 / 5e-4: MuJoCo vs a 1e-5 reference 1.26e-5 / 3.14e-6 m (ratio 4), the
+// analytic plant vs the same reference 6.6e-8 / 4.1e-9 m (ratio 16, fourth order); with
+// Omega_r = 0 the same precession gives the same ratio 4, so it is the engine's integrator, not
+// the gyroscopic term. So this test checks (a) second-order convergence of the gap (a modelling
+// error would not shrink with h), (b) the Richardson extrapolation (4 e(h/2) - e(h)) / 3, which
+// cancels the h^2 term, against the RK4 goal of 1e-6 m / 1e-6 rad, and (c) the attitude gap
+// against the Magnus bound summed along the trajectory.
 TEST_F(MujocoTest, GyroscopicTorqueMatchesAnalytic) {
   auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
   quad->SetMass(1.0);
@@ -121,19 +143,61 @@ TEST_F(MujocoTest, GyroscopicTorqueMatchesAnalytic) {
   x0.p_W = Eigen::Vector3d(0, 0, 5);
   x0.w_B = Eigen::Vector3d(0.4, -0.3, 0.2);  // rad/s
   const Eigen::Vector4d omega(307, 267, 307, 267);
-  const LockStepResult r = FlyLockStep(*quad, x0, omega, IdealCommand(omega), 2000);
-  EXPECT_LT(r.max_position_gap, kRk4PositionTol);
-  EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
-  EXPECT_LT((r.mujoco.w_B - r.analytic.w_B).norm(), 1e-6);
+  const ActuatorCommand u = IdealCommand(omega);
+  const double t_end = 2.0;  // s
+  struct Gaps {
+    LockStepResult r;
+    Eigen::Vector3d e_p, e_v, e_w, e_att;  // MuJoCo minus analytic at t_end
+  };
+  auto run = [&](double h) {
+    auto q = quad->Clone();
+    q->mutable_model()->opt.timestep = h;
+    Gaps g;
+    g.r = FlyLockStep(*q, x0, omega, u, static_cast<int>(std::lround(t_end / h)));
+    g.e_p = g.r.mujoco.p_W - g.r.analytic.p_W;
+    g.e_v = g.r.mujoco.v_W - g.r.analytic.v_W;
+    g.e_w = g.r.mujoco.w_B - g.r.analytic.w_B;
+    g.e_att = testing_util::AttitudeError(g.r.analytic.euler, g.r.mujoco.euler);
+    return g;
+  };
+  const Gaps g1 = run(1e-3), g2 = run(5e-4);
+  // (a) second order: the ratio is 4 up to O(h) corrections; 3.6..4.4 leaves 10 % for them.
+  EXPECT_NEAR(g1.e_p.norm() / g2.e_p.norm(), 4.0, 0.4) << g1.e_p.norm() << " " << g2.e_p.norm();
+  EXPECT_NEAR(g1.e_att.norm() / g2.e_att.norm(), 4.0, 0.4);
+  std::printf("[measured] gyro: gap h=1e-3 %.3g m %.3g rad, h=5e-4 %.3g m %.3g rad, "
+              "extrapolated %.3g m %.3g rad\n",
+              g1.e_p.norm(), g1.e_att.norm(), g2.e_p.norm(), g2.e_att.norm(),
+              ((4.0 * g2.e_p - g1.e_p) / 3.0).norm(), ((4.0 * g2.e_att - g1.e_att) / 3.0).norm());
+  // (b) the extrapolated MuJoCo trajectory meets the analytic plant.
+  EXPECT_LT(((4.0 * g2.e_p - g1.e_p) / 3.0).norm(), kRk4PositionTol);
+  EXPECT_LT(((4.0 * g2.e_att - g1.e_att) / 3.0).norm(), kRk4AngleTol);
+  EXPECT_LT(((4.0 * g2.e_v - g1.e_v) / 3.0).norm(), 1e-6);  // m/s
+  EXPECT_LT(((4.0 * g2.e_w - g1.e_w) / 3.0).norm(), 1e-6);  // rad/s
+  // (c) Magnus bound at h = 1e-3: sum over steps of h^3/12 |w x w_dot| (errors cannot add up to
+  // more than that; measured 7.5e-6 rad against a bound of ~1e-4).
+  {
+    const double h = 1e-3;
+    AnalyticPlant plant(quad->airframe());
+    PlantState x;
+    x.body = x0;
+    x.omega = omega;
+    double bound = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(t_end / h)); ++k) {
+      const Vector16d dx = plant.Derivative(k * h, x, u);
+      const Eigen::Vector3d w_dot = dx.segment<3>(6);
+      bound += h * h * h / 12.0 * x.body.w_B.cross(w_dot).norm();
+      plant.StepRK4(k * h, h, u, &x);
+    }
+    EXPECT_LT(g1.r.max_angle_gap, bound);
+  }
   // The test can fail: without the gyroscopic term the analytic plant ends far away.
   Airframe no_gyro = quad->airframe();
   no_gyro.j_r = 0.0;
   AnalyticPlant plant(no_gyro);
   PlantState x;
   x.body = x0;
-  const ActuatorCommand u = IdealCommand(omega);
   for (int k = 0; k < 2000; ++k) plant.StepRK4(k * 1e-3, 1e-3, u, &x);
-  EXPECT_GT((x.body.w_B - r.mujoco.w_B).norm(), 1e-2);
+  EXPECT_GT((x.body.w_B - g1.r.mujoco.w_B).norm(), 1e-2);
 }
 
 // The gyroscopic torque on the MuJoCo side alone: one step's angular acceleration against
@@ -171,6 +235,8 @@ TEST_F(MujocoTest, GustMatchesAnalytic) {
     const Eigen::Vector4d omega = Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
     const LockStepResult r = FlyLockStep(*quad, x0, omega, IdealCommand(omega), kSteps5s, wind.get());
     SCOPED_TRACE(w);
+    std::printf("[measured] gust %g rad/s: max gap %.3g m %.3g rad\n", w, r.max_position_gap,
+                r.max_angle_gap);
     EXPECT_LT(r.max_position_gap, kRk4PositionTol);
     EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
     // ... and the wind did something (hover thrust cancels gravity exactly).
@@ -196,7 +262,9 @@ TEST_F(MujocoTest, ConstantWindIsAnAcceleration) {
 
 // --- BLDC mode
 
-// Fine RK4 reference of the scalar ODE (3.42), dt = 1e-5 s (error ~ 1e-20 x derivatives).
+// Fine RK4 reference of the scalar ODE (3.42), h = 1e-5 s: local error ~ (lambda h)^5 / 120 *
+// |Omega - Omega_ss| with lambda <= 15 1/s, i.e. < 1e-20 rad/s per step: the exact solution for
+// our purposes.
 double MotorReference(const MotorParams& p, double omega0, double v, double t_end) {
   const double h = 1e-5;
   double w = omega0;
@@ -209,6 +277,14 @@ double MotorReference(const MotorParams& p, double omega0, double v, double t_en
   return w;
 }
 
+// What MuJoCo's Euler integrator does to an activation: explicit (forward) Euler,
+// act += h * act_dot(act) -- only qvel/qpos are semi-implicit. Same h as the model.
+double MotorEulerRecurrence(const MotorParams& p, double omega0, double v, double h, int n) {
+  double w = omega0;
+  for (int k = 0; k < n; ++k) w += h * p.OmegaDot(w, v);
+  return w;
+}
+
 class BldcTest : public MujocoTest, public ::testing::WithParamInterface<int> {};
 
 TEST_P(BldcTest, VoltageStepFollowsMotorOde) {
@@ -218,30 +294,57 @@ TEST_P(BldcTest, VoltageStepFollowsMotorOde) {
   quad->mutable_model()->opt.integrator = integrator;
   const mjModel* m = quad->model();
   const MotorParams motor = quad->airframe().motor;
+  const double h = m->opt.timestep;
   DataPtr d(mj_makeData(m));
   State x0;
   x0.p_W.z() = 100.0;
   const double w0 = 200.0;  // rad/s
   SetInitialState(*quad, x0, Eigen::Vector4d::Constant(w0), d.get());
-  const double v_step = motor.SteadyVoltage(351.1);  // V, hover at 1.5 kg
+  const double w_ss = 351.1;  // rad/s, hover at 1.5 kg
+  const double v_step = motor.SteadyVoltage(w_ss);
   ActuatorCommand u;
   u.u.setConstant(v_step);
   WriteCommand(*quad, u, d.get());
-  // Euler: first order, local error dt^2/2 |Omega''| <= 0.5e-6 * (|dOmega/dt| / 0.068 s)
-  // ~ 1e-2 rad/s early on; 0.1 rad/s bounds the accumulated gap. RK4: O(dt^4), 1e-6 rad/s.
-  const double tol = integrator == mjINT_RK4 ? 1e-6 : 0.1;
+  // Euler's global error bound for this ODE. f(w) = OmegaDot(w, v) has df/dw = -(a1 + 2 a2 w)
+  // < 0 (contracting), so e_{n+1} <= e_n + h^2/2 max|w''| and |e(t)| <= t h/2 max|w''|, with
+  // w'' = f_w f: |w''| <= (a1 + 2 a2 w_ss) |f(w0)| since w rises monotonically from w0 to w_ss.
+  // At h = 1e-3 that is 14.1 rad/s^2 * t (0.71 rad/s at 50 ms; measured 0.32).
+  const double w2_max = (motor.a1 + 2 * motor.a2 * w_ss) * std::abs(motor.OmegaDot(w0, v_step));
+  int steps = 0;
   for (double t_check : {0.05, 0.2}) {
-    while (d->time < t_check - 1e-9) mj_step(m, d.get());
+    while (d->time < t_check - 1e-9) {
+      mj_step(m, d.get());
+      ++steps;
+    }
+    SCOPED_TRACE(t_check);
     const double ref = MotorReference(motor, w0, v_step, t_check);
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(ReadRotorSpeeds(*quad, d.get())[i], ref, tol) << t_check;
+    const Eigen::Vector4d w = ReadRotorSpeeds(*quad, d.get());
+    for (int i = 0; i < 4; ++i) {
+      if (integrator == mjINT_RK4) {
+        // RK4 at h = 1e-3: local error (lambda h)^5/120 |w - w_ss| < 1e-11 rad/s; measured
+        // gap ~1e-10, so 1e-6 rad/s leaves room only for round-off, not for a model error.
+        EXPECT_NEAR(w[i], ref, 1e-6);
+      } else {
+        // The matching reference: the same explicit-Euler recurrence, equal up to round-off
+        // (n = 200 steps of ~1e-13 rad/s each).
+        EXPECT_NEAR(w[i], MotorEulerRecurrence(motor, w0, v_step, h, steps), 1e-9);
+        // ... and the true ODE solution within the step-size bound above.
+        EXPECT_LE(std::abs(w[i] - ref), t_check * 0.5 * h * w2_max);
+      }
+    }
   }
-  // Steady state: 1.5 s = 22 time constants after the step.
+  // Steady state: 1.5 s = 22 time constants after the step (|e| ~ 151 e^-22 = 4e-8 rad/s);
+  // Euler's fixed point is the ODE's own (f(w_ss) = 0), so both integrators reach w_ss.
   while (d->time < 1.5 - 1e-9) mj_step(m, d.get());
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ReadRotorSpeeds(*quad, d.get())[i], 351.1, 1e-6);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ReadRotorSpeeds(*quad, d.get())[i], w_ss, 1e-6);
 }
 
 // Saturation: V above V_max acts as V_max, whose steady speed is Omega_max; the state never
 // leaves [0, Omega_max]. Zero voltage spins down to 0 and stays (projection at the bound).
+// The body is held at rest after every step: the motor ODE does not depend on it, and free, it
+// would spin up to ~600 rad/s of yaw (K_D (2 Omega_max^2) / I_zz = 1400 rad/s^2), where MuJoCo's
+// semi-implicit Euler of the w x I w coupling (|(I_xx - I_zz)/I_xx R| h = 0.5 per step) is
+// unstable and MuJoCo resets the data -- a property of the integrator, not of the motors.
 TEST_P(BldcTest, SpeedStaysInRange) {
   auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
   quad->SetMode(ActuationMode::kBldc);
@@ -253,12 +356,15 @@ TEST_P(BldcTest, SpeedStaysInRange) {
   State x0;
   x0.p_W.z() = 100.0;
   SetInitialState(*quad, x0, Eigen::Vector4d(0, 100, omega_max - 50, omega_max), d.get());
+  const std::vector<mjtNum> qpos0(d->qpos, d->qpos + m->nq);
   ActuatorCommand u;
   u.u << 500.0, 0.0, 96.6, -3.0;  // V: over the limit, zero, ~V_max, negative (acts as 0)
   WriteCommand(*quad, u, d.get());
   double max_seen = 0.0, min_seen = 1e9;
   for (int k = 0; k < 2000; ++k) {
     mj_step(m, d.get());
+    std::copy(qpos0.begin(), qpos0.end(), d->qpos);
+    mju_zero(d->qvel, m->nv);
     const Eigen::Vector4d w = ReadRotorSpeeds(*quad, d.get());
     max_seen = std::max(max_seen, w.maxCoeff());
     min_seen = std::min(min_seen, w.minCoeff());
@@ -266,28 +372,68 @@ TEST_P(BldcTest, SpeedStaysInRange) {
   const Eigen::Vector4d w = ReadRotorSpeeds(*quad, d.get());
   EXPECT_LE(max_seen, omega_max + 1e-9);
   EXPECT_GE(min_seen, 0.0);
-  EXPECT_NEAR(w[0], omega_max, 0.5);  // steady speed at V_max is Omega_max: it creeps to it
+  // The steady speed at V_max is Omega_max, approached with time constant
+  // 1/(a1 + 2 a2 Omega_max) = 27 ms: after 2 s (74 time constants) it is there to round-off.
+  EXPECT_NEAR(w[0], omega_max, 1e-6);
+  // 96.6 V is just below V_max: the positive root of a2 w^2 + a1 w + a0 = d V.
+  const MotorParams& p = quad->airframe().motor;
+  const double w_96 =
+      (-p.a1 + std::sqrt(p.a1 * p.a1 - 4 * p.a2 * (p.a0 - p.d * 96.6))) / (2 * p.a2);
+  EXPECT_NEAR(w[2], w_96, 1e-6);
+  EXPECT_LT(w_96, omega_max);
   EXPECT_EQ(w[1], 0.0);
   EXPECT_EQ(w[3], 0.0);
+  ExpectNoDataWarnings(d.get());
 }
 
-// The whole bldc plant (motor states + rigid body) against the analytic plant in bldc mode.
+// The whole bldc plant (motor states + rigid body) against the analytic plant in bldc mode: a
+// spin-up from 340 rad/s through the motor lag to unequal steady speeds that roll, pitch and yaw
+// the vehicle gently (attitude < 0.6 rad, rates < 0.5 rad/s over 3 s, so MuJoCo's RK4 rotation
+// error, ~h^2 |w x w_dot| (see GyroscopicTorqueMatchesAnalytic), stays far below 1e-6).
 TEST_P(BldcTest, FlightMatchesAnalyticPlant) {
-  if (GetParam() != mjINT_RK4) GTEST_SKIP() << "Euler vs RK4 is covered by OpenLoopTest";
   auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
   quad->SetMode(ActuationMode::kBldc);
+  quad->mutable_model()->opt.integrator = GetParam();
   const MotorParams& motor = quad->airframe().motor;
   State x0;
-  x0.w_B = Eigen::Vector3d(0.1, 0.0, -0.1);
+  x0.p_W.z() = 2.0;
+  x0.w_B = Eigen::Vector3d(0.05, 0.0, -0.05);
+  const Eigen::Vector4d target(351.12, 350.98, 351.08, 351.02);  // rad/s
   ActuatorCommand u;
-  u.u << motor.SteadyVoltage(360), motor.SteadyVoltage(350), motor.SteadyVoltage(352),
-      motor.SteadyVoltage(349);
-  const LockStepResult r =
-      FlyLockStep(*quad, x0, Eigen::Vector4d::Constant(351.0), u, 3000);
-  EXPECT_LT(r.max_position_gap, kRk4PositionTol);
-  EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
-  EXPECT_LT((r.omega_mujoco - r.omega_analytic).norm(), 1e-6);  // rad/s
-  EXPECT_NEAR(r.omega_mujoco[0], 360.0, 1e-3);  // 3 s = 44 time constants
+  for (int i = 0; i < 4; ++i) u.u[i] = motor.SteadyVoltage(target[i]);
+  const Eigen::Vector4d omega0 = Eigen::Vector4d::Constant(340.0);
+  const int steps = 3000;
+  const LockStepResult r = FlyLockStep(*quad, x0, omega0, u, steps);
+  std::printf("[measured] bldc flight %s: max gap %.3g m %.3g rad, rotor %.3g rad/s\n",
+              GetParam() == mjINT_RK4 ? "RK4" : "Euler", r.max_position_gap, r.max_angle_gap,
+              (r.omega_mujoco - r.omega_analytic).norm());
+  // 3 s = 44 motor time constants: the rotors sit at their steady speeds.
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.omega_mujoco[i], target[i], 1e-6);
+  EXPECT_GT(r.mujoco.euler.head<2>().cwiseAbs().maxCoeff(), 0.05);  // it did roll/pitch
+  if (GetParam() == mjINT_RK4) {
+    EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+    EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+    EXPECT_LT((r.omega_mujoco - r.omega_analytic).norm(), 1e-6);  // rad/s
+  } else {
+    // Euler (explicit on the motor states, semi-implicit on the body) against RK4: first order,
+    // so halving h halves the final gap (ratio 2 up to O(h): 1.8..2.2).
+    auto fine = quad->Clone();
+    fine->mutable_model()->opt.timestep = 0.5 * quad->model()->opt.timestep;
+    const LockStepResult rf = FlyLockStep(*fine, x0, omega0, u, 2 * steps);
+    const double gap = (r.mujoco.p_W - r.analytic.p_W).norm();
+    const double gap_fine = (rf.mujoco.p_W - rf.analytic.p_W).norm();
+    EXPECT_NEAR(gap / gap_fine, 2.0, 0.2) << gap << " vs " << gap_fine;
+  }
+  // The test can fail on the motor model: without the lag (ideal mode at the target speeds)
+  // the analytic plant ends elsewhere.
+  Airframe ideal = quad->airframe();
+  ideal.mode = ActuationMode::kIdeal;
+  AnalyticPlant plant(ideal);
+  PlantState x;
+  x.body = x0;
+  const ActuatorCommand s = IdealCommand(target);
+  for (int k = 0; k < steps; ++k) plant.StepRK4(k * 1e-3, 1e-3, s, &x);
+  EXPECT_GT((x.body.p_W - r.mujoco.p_W).norm(), 1e-2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, BldcTest,
@@ -304,7 +450,14 @@ INSTANTIATE_TEST_SUITE_P(Integrators, BldcTest,
 std::string TwinModel() {
   std::string sites, rotors, motors;
   const char* pos[4] = {"0.5 0 0", "0 -0.5 0", "-0.5 0 0", "0 0.5 0"};
-  const char* yaw[4] = {"0.0108303733", "-0.0108303733", "0.0108303733", "-0.0108303733"};
+  // The plugin rewrites each rotor gear's yaw entry to +-K_D/K_T computed in double precision;
+  // the twin's motors get the same double, printed with 17 significant digits (exact round trip),
+  // so that both transmissions are bit-identical. (A 10-digit literal differs by 6e-11 relative,
+  // which shows as 1e-10 rad of yaw after 2 s.)
+  const Airframe thesis = Airframe::Thesis();
+  char ratio[64];
+  std::snprintf(ratio, sizeof(ratio), "%.17g", thesis.k_d / thesis.k_t);
+  const std::string yaw[4] = {ratio, std::string("-") + ratio, ratio, std::string("-") + ratio};
   std::string quad_sites, twin_sites;
   for (int i = 0; i < 4; ++i) {
     const std::string n = std::to_string(i + 1);
@@ -332,10 +485,11 @@ class TwinHook : public ControlHook {
     const Eigen::Vector4d w = ReadRotorSpeeds(*q_, d);
     const double k_t = q_->airframe().k_t;
     for (int i = 0; i < 4; ++i) {
-      const double s = q_->airframe().mode == ActuationMode::kBldc
-                           ? w[i] * w[i]
-                           : d->ctrl[q_->actuator_ids()[i]];
-      d->ctrl[i] = k_t * s;  // the twin's motors are actuators 0..3
+      // the twin's motors are actuators 0..3; evaluated in the plugin's order, (K_T*w)*w and
+      // K_T*s, so that the forces are the same doubles
+      d->ctrl[i] = q_->airframe().mode == ActuationMode::kBldc
+                       ? k_t * w[i] * w[i]
+                       : k_t * d->ctrl[q_->actuator_ids()[i]];
     }
   }
 
@@ -374,11 +528,12 @@ TEST_P(NativeMotorTest, RotorEqualsMotor) {
   const int q_adr = quad->qpos_adr();
   const int t_adr = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "twin")]];
   for (int k = 0; k < 2000; ++k) mj_step(m, d.get());
-  // Identical arithmetic on identical bodies: equal to round-off (1e-12 m / 1e-12 quaternion);
-  // the run moves the bodies by metres and radians, so a modelling difference would show.
+  // Identical arithmetic on identical bodies (same gear doubles, same force doubles, and each
+  // free body's block of M and of the RK4/Euler update is computed the same way): bit-equal.
+  // The run moves the bodies by metres and radians, so any modelling difference would show.
   double moved = 0.0;
   for (int j = 0; j < 7; ++j) {
-    EXPECT_NEAR(d->qpos[q_adr + j], d->qpos[t_adr + j], 1e-12) << "qpos " << j;
+    EXPECT_EQ(d->qpos[q_adr + j], d->qpos[t_adr + j]) << "qpos " << j;
     moved += std::abs(d->qpos[q_adr + j] - m->qpos0[q_adr + j]);
   }
   EXPECT_GT(moved, 0.1);

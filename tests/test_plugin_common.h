@@ -65,8 +65,25 @@ struct LockStepResult {
   Eigen::Vector4d omega_mujoco = Eigen::Vector4d::Zero();
   Eigen::Vector4d omega_analytic = Eigen::Vector4d::Zero();
   double max_position_gap = 0.0;  // m, over the whole run
-  double max_angle_gap = 0.0;     // rad, over the whole run
+  // rad, over the whole run: the angle of the rotation between the two attitudes,
+  // |log(R_analytic^T R_mujoco)|. Wrap-free (the analytic plant's psi is not wrapped to
+  // (-pi, pi], EulerFromRotation's is), and it bounds every Euler-angle difference away from
+  // the theta = +-pi/2 singularity.
+  double max_angle_gap = 0.0;
 };
+
+// Rotation vector [rad] (axis * angle, in frame a) of the rotation taking attitude a to
+// attitude b, both ZYX Euler angles: log(R_a^T R_b).
+inline Eigen::Vector3d AttitudeError(const Eigen::Vector3d& euler_a,
+                                     const Eigen::Vector3d& euler_b) {
+  const Eigen::AngleAxisd aa(RotationFromEuler(euler_a).transpose() * RotationFromEuler(euler_b));
+  return aa.angle() * aa.axis();
+}
+
+// Angle [rad] of the rotation taking attitude a to attitude b.
+inline double AttitudeGap(const Eigen::Vector3d& euler_a, const Eigen::Vector3d& euler_b) {
+  return AttitudeError(euler_a, euler_b).norm();
+}
 
 // Flies quad (MuJoCo, its own integrator and timestep) and the analytic plant (RK4, same dt)
 // from x0 with rotor speeds omega0 and the constant command u for `steps` steps.
@@ -92,7 +109,7 @@ inline LockStepResult FlyLockStep(const QuadModel& quad, const State& x0,
     plant.StepRK4(k * dt, dt, u, &x);
     const State s = ReadState(quad, d.get());
     r.max_position_gap = std::max(r.max_position_gap, (s.p_W - x.body.p_W).norm());
-    r.max_angle_gap = std::max(r.max_angle_gap, (s.euler - x.body.euler).cwiseAbs().maxCoeff());
+    r.max_angle_gap = std::max(r.max_angle_gap, AttitudeGap(x.body.euler, s.euler));
   }
   r.mujoco = ReadState(quad, d.get());
   r.analytic = x.body;
