@@ -77,8 +77,8 @@ void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::
   }
   std::fprintf(stderr, "\n\n  peak rotor speed  %.1f rad/s (limit %.1f)\n", r.peak_rotor_speed,
               r.metrics["rotor"].value("omega_max", 0.0));
-  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.0fx real time)\n", r.t_end, r.wall_time,
-              r.real_time_factor);
+  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.*fx real time)\n", r.t_end,
+               r.wall_time, r.real_time_factor < 10 ? 2 : 0, r.real_time_factor);
   std::fprintf(stderr, "\n  outputs:\n");
   for (const auto& f : files) std::fprintf(stderr, "    %s\n", f.c_str());
 }
@@ -134,6 +134,7 @@ int RunCommand(const RunCliOptions& o) {
   }
 
   std::vector<std::string> files;
+  if (show) std::fprintf(stderr, "quadsim: writing outputs to %s\n", dir.c_str());
   try {
     if (video && r.frames > 0) {
       files.push_back(ro.video_path);
