@@ -71,21 +71,25 @@ void DesiredAngleDifferentiator::Commit(double t, const Eigen::Vector2d& y) {
     d2_ = (d1 - d1_) / dt;
     d1_ = d1;
   } else {
-    // x'' = wn^2 (y - x) - 2 zeta wn x' with y held; RK4 in substeps of at most 0.1/wn
+    // x'' = wn^2 (u(s) - x) - 2 zeta wn x', u linear from y_prev to y over the step (a first-
+    // order hold: a held y would lead by dt/2 and its staircase ripple, amplified by the
+    // derivative, costs ~0.3 % of x'); RK4 in substeps of at most 0.1/wn
     const double wn = options_.filter_wn, z = options_.filter_zeta;
-    const int n = std::max(1, static_cast<int>(std::ceil(dt * wn / 0.1)));
+    const int n = std::max(1, static_cast<int>(std::ceil(dt * wn / 0.1 - 1e-9)));
     const double h = dt / n;
-    auto f = [&](const Eigen::Vector2d& x, const Eigen::Vector2d& v, Eigen::Vector2d* dx,
-                 Eigen::Vector2d* dv) {
+    const Eigen::Vector2d y0 = y_prev_, slope = (y - y_prev_) / dt;
+    auto f = [&](double s, const Eigen::Vector2d& x, const Eigen::Vector2d& v,
+                 Eigen::Vector2d* dx, Eigen::Vector2d* dv) {
       *dx = v;
-      *dv = wn * wn * (y - x) - 2.0 * z * wn * v;
+      *dv = wn * wn * (y0 + slope * s - x) - 2.0 * z * wn * v;
     };
     for (int i = 0; i < n; ++i) {
+      const double s = i * h;
       Eigen::Vector2d k1x, k1v, k2x, k2v, k3x, k3v, k4x, k4v;
-      f(fx_, fv_, &k1x, &k1v);
-      f(fx_ + 0.5 * h * k1x, fv_ + 0.5 * h * k1v, &k2x, &k2v);
-      f(fx_ + 0.5 * h * k2x, fv_ + 0.5 * h * k2v, &k3x, &k3v);
-      f(fx_ + h * k3x, fv_ + h * k3v, &k4x, &k4v);
+      f(s, fx_, fv_, &k1x, &k1v);
+      f(s + 0.5 * h, fx_ + 0.5 * h * k1x, fv_ + 0.5 * h * k1v, &k2x, &k2v);
+      f(s + 0.5 * h, fx_ + 0.5 * h * k2x, fv_ + 0.5 * h * k2v, &k3x, &k3v);
+      f(s + h, fx_ + h * k3x, fv_ + h * k3v, &k4x, &k4v);
       fx_ += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
       fv_ += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     }

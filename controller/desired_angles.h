@@ -30,8 +30,9 @@ Eigen::Matrix3d EulerRateMatrixDot(const Eigen::Vector3d& euler, const Eigen::Ve
 //  backward: d1_k = (y_k - y_{k-1}) / dt_k, d2_k = (d1_k - d1_{k-1}) / dt_k, with y_{-1} = y_0 and
 //            d1_{-1} = 0 (both derivatives are zero at the first commit).
 //  filter:   x'' = wn^2 (y - x) - 2 zeta wn x', integrated over each step (RK4, substeps of at
-//            most 0.1/wn) with y held at the newly committed value; outputs x' and x'' (starts
-//            at x = y_0, x' = 0, so both derivatives are zero at the first commit).
+//            most 0.1/wn) with y interpolated linearly from the previous to the newly committed
+//            value; outputs x' and x'' (starts at x = y_0, x' = 0, so both derivatives are zero
+//            at the first commit).
 // A non-finite y is ignored (the last derivatives are kept).
 class DesiredAngleDifferentiator {
  public:
