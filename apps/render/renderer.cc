@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -50,6 +51,28 @@ void SetError(std::string* error, const std::string& message) {
   if (error != nullptr) *error = message;
 }
 
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// True when body b is `root` or one of its descendants.
+bool InSubtree(const mjModel* m, int b, int root) {
+  while (b > 0) {
+    if (b == root) return true;
+    b = m->body_parentid[b];
+  }
+  return root == 0;
+}
+
+// Unit view direction of a MuJoCo free camera (engine_vis_visualize.c) and its image up/right.
+void FreeCameraAxes(double azimuth_deg, double elevation_deg, Eigen::Vector3d* forward,
+                    Eigen::Vector3d* up, Eigen::Vector3d* right) {
+  const double ca = std::cos(azimuth_deg * kDeg), sa = std::sin(azimuth_deg * kDeg);
+  const double ce = std::cos(elevation_deg * kDeg), se = std::sin(elevation_deg * kDeg);
+  *forward = Eigen::Vector3d(ce * ca, ce * sa, se);
+  *up = Eigen::Vector3d(-se * ca, -se * sa, ce);
+  *right = forward->cross(*up);
+}
+
 }  // namespace
 
 Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions& options)
@@ -70,6 +93,13 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   m_->vis.global.offheight = height;
   m_->vis.quality.offsamples = std::max(0, options.multisamples);
   m_->vis.quality.shadowsize = std::max(64, options.shadow_size);
+  int font_scale = options.font_scale;
+  if (font_scale <= 0) {
+    font_scale = height <= 540 ? mjFONTSCALE_100 : height <= 900 ? mjFONTSCALE_150
+                                                                 : mjFONTSCALE_200;
+  }
+  line_width_ = options.line_width_px > 0 ? options.line_width_px
+                                          : std::max(1.0, std::round(2.0 * height / 480.0));
 
   // OSMesa context: RGBA, 24 depth bits, 8 stencil bits, no accumulation buffer
   OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
@@ -93,10 +123,11 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   mjv_defaultCamera(&cam_);
   mjv_defaultScene(&scn_);
   mjr_defaultContext(&con_);
-  // model geoms plus decorations, plus the two paths
-  const int maxgeom = std::max(1000, m_->ngeom * 2 + 100) + 2 * options.max_path_segments;
+  // model geoms plus decorations, plus the two paths, the set-point marker and rotor decorations
+  const int maxgeom =
+      std::max(1000, m_->ngeom * 2 + 100) + 2 * options.max_path_segments + 4 + 20 * m_->nu;
   mjv_makeScene(m_, &scn_, maxgeom);
-  mjr_makeContext(m_, &con_, options.font_scale);
+  mjr_makeContext(m_, &con_, font_scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   if (con_.currentBuffer != mjFB_OFFSCREEN || con_.offWidth < width ||
       con_.offHeight < height) {
@@ -115,6 +146,35 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
 
   rgb_.assign(static_cast<size_t>(width) * height * 3, 0);
   rgb_bottom_up_.assign(rgb_.size(), 0);
+
+  // Rotors: actuators that act on a site. Radius, height and colour from the largest cylinder
+  // geom of the site's body centred within 0.1 m of the site (the rotor disc), if any.
+  if (options.rotor_decor) {
+    for (int i = 0; i < m_->nu; ++i) {
+      if (m_->actuator_trntype[i] != mjTRN_SITE) continue;
+      Rotor r;
+      r.actuator = i;
+      r.site = m_->actuator_trnid[2 * i];
+      const double g5 = m_->actuator_gear[6 * i + 5];
+      r.spin = g5 > 0 ? 1.0 : g5 < 0 ? -1.0 : 0.0;
+      const int body = m_->site_bodyid[r.site];
+      const Eigen::Vector3d sp(m_->site_pos + 3 * r.site);
+      double best = 0.0;
+      for (int g = 0; g < m_->ngeom; ++g) {
+        if (m_->geom_bodyid[g] != body || m_->geom_type[g] != mjGEOM_CYLINDER) continue;
+        const Eigen::Vector3d gp(m_->geom_pos + 3 * g);
+        if ((gp - sp).norm() > 0.1 || m_->geom_size[3 * g] <= best) continue;
+        best = m_->geom_size[3 * g];
+        r.radius = best;
+        r.height = (gp - sp).norm() + m_->geom_size[3 * g + 1];
+        const float* c = m_->geom_rgba + 4 * g;
+        const int mat = m_->geom_matid[g];
+        const float* mc = mat >= 0 ? m_->mat_rgba + 4 * mat : c;
+        r.rgba = {mc[0], mc[1], mc[2], 1.0f};
+      }
+      rotors_.push_back(r);
+    }
+  }
   SetCamera(camera_);
 }
 
@@ -152,20 +212,53 @@ void Renderer::SetCamera(const CameraSpec& camera) {
   }
   camera_ = camera;
   track_body_ = track;
+  framed_ = false;
 
-  const int camid = camera.name.empty() ? -1 : mj_name2id(m_, mjOBJ_CAMERA, camera.name.c_str());
+  // size and mass of the tracked vehicle: its subtree's geoms (visual ones included)
+  vehicle_radius_ = 0.5;
+  vehicle_mass_ = 1.0;
+  if (track > 0) {
+    double radius = 0.0;
+    for (int g = 0; g < m_->ngeom; ++g) {
+      if (!InSubtree(m_, m_->geom_bodyid[g], track)) continue;
+      // geom centre in the tracked body's frame is not stored for descendants: bound it by
+      // the chain of body offsets (exact for geoms of the body itself)
+      double offset = Eigen::Vector3d(m_->geom_pos + 3 * g).norm();
+      for (int b = m_->geom_bodyid[g]; b != track && b > 0; b = m_->body_parentid[b]) {
+        offset += Eigen::Vector3d(m_->body_pos + 3 * b).norm();
+      }
+      radius = std::max(radius, offset + m_->geom_rbound[g]);
+    }
+    if (radius > 0) vehicle_radius_ = radius;
+    if (m_->body_subtreemass[track] > 0) vehicle_mass_ = m_->body_subtreemass[track];
+  }
+
   mjv_defaultCamera(&cam_);
+  const bool model_camera = camera.name != "chase" && camera.name != "fixed" &&
+                            camera.name != "top" && !camera.name.empty();
+  const int camid = model_camera ? mj_name2id(m_, mjOBJ_CAMERA, camera.name.c_str()) : -1;
   if (camid >= 0) {
+    preset_ = Preset::kModel;
     cam_.type = mjCAMERA_FIXED;
     cam_.fixedcamid = camid;
-  } else {
-    // free camera whose look-at point we move to the tracked body at every frame (rather than
-    // mjCAMERA_TRACKING, whose smoothing depends on how often frames are rendered)
-    cam_.type = mjCAMERA_FREE;
-    cam_.distance = camera.distance_m;
-    cam_.azimuth = camera.azimuth_deg;
-    cam_.elevation = camera.elevation_deg;
+    return;
   }
+  // Free cameras whose look-at point we set at every frame (rather than mjCAMERA_TRACKING,
+  // whose smoothing depends on how often frames are rendered).
+  preset_ = camera.name == "fixed" ? Preset::kFixed
+            : camera.name == "top" ? Preset::kTop
+                                   : Preset::kChase;
+  cam_.type = mjCAMERA_FREE;
+  cam_.azimuth = camera.azimuth_deg;
+  cam_.elevation = camera.elevation_deg;
+  if (preset_ == Preset::kTop) {
+    cam_.azimuth = 90.0;  // image up = world +y, right = world +x
+    cam_.elevation = -90.0;
+  }
+  const double tan_half = std::tan(0.5 * m_->vis.global.fovy * kDeg);
+  // the vehicle's diameter spans half the image height
+  cam_.distance = camera.distance_m > 0 ? camera.distance_m
+                                        : vehicle_radius_ / (0.5 * tan_half);
 }
 
 void Renderer::SetPaths(const std::vector<Eigen::Vector3d>& desired_W,
@@ -174,7 +267,50 @@ void Renderer::SetPaths(const std::vector<Eigen::Vector3d>& desired_W,
   flown_W_ = flown_W;
 }
 
-void Renderer::UpdateFreeCamera(const mjData* d) {
+void Renderer::FrameScene(const mjData* d) {
+  // points to keep in view: both paths and the vehicle, each grown by the vehicle radius
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& p : desired_W_) if (p.allFinite()) pts.push_back(p);
+  for (const auto& p : flown_W_) if (p.allFinite()) pts.push_back(p);
+  if (track_body_ >= 0) pts.emplace_back(d->xpos[3 * track_body_], d->xpos[3 * track_body_ + 1],
+                                         d->xpos[3 * track_body_ + 2]);
+  if (pts.empty()) pts.emplace_back(0, 0, 0);
+  Eigen::Vector3d lo = pts[0], hi = pts[0];
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double r = vehicle_radius_;
+  lo.array() -= r;
+  hi.array() += r;
+  lo.z() = std::max(lo.z(), 0.0);  // nothing below the floor needs to be seen
+  const Eigen::Vector3d center = 0.5 * (lo + hi);
+
+  Eigen::Vector3d fwd, up, right;
+  FreeCameraAxes(cam_.azimuth, cam_.elevation, &fwd, &up, &right);
+  const double ty = std::tan(0.5 * m_->vis.global.fovy * kDeg) * (1.0 - camera_.margin);
+  const double tx = ty * static_cast<double>(width_) / height_;
+  // distance from the centre such that every bounding-box corner projects inside the frame:
+  // for corner offset q, |q.right| <= tx (dist - q.fwd) and |q.up| <= ty (dist - q.fwd)
+  double dist = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                            (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d q = p - center;
+    dist = std::max(dist, q.dot(fwd) + std::abs(q.dot(right)) / tx);
+    dist = std::max(dist, q.dot(fwd) + std::abs(q.dot(up)) / ty);
+  }
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = center[i];
+  cam_.distance = std::max(dist, 2.0 * r);
+  framed_ = true;
+}
+
+void Renderer::UpdateCamera(const mjData* d) {
+  if (preset_ == Preset::kModel) return;
+  if (preset_ == Preset::kFixed || preset_ == Preset::kTop) {
+    if (!framed_) FrameScene(d);
+    return;
+  }
   Eigen::Vector3d lookat = camera_.lookat_offset_W;
   if (track_body_ >= 0) {
     lookat += Eigen::Vector3d(d->xpos[3 * track_body_], d->xpos[3 * track_body_ + 1],
@@ -183,33 +319,130 @@ void Renderer::UpdateFreeCamera(const mjData* d) {
   for (int i = 0; i < 3; ++i) cam_.lookat[i] = lookat[i];
 }
 
+mjvGeom* Renderer::NewGeom(int type, const std::array<float, 4>& rgba) {
+  if (scn_.ngeom >= scn_.maxgeom) return nullptr;
+  mjvGeom* g = scn_.geoms + scn_.ngeom;
+  mjv_initGeom(g, type, nullptr, nullptr, nullptr, rgba.data());
+  g->category = mjCAT_DECOR;
+  g->objtype = mjOBJ_UNKNOWN;
+  g->objid = -1;
+  ++scn_.ngeom;
+  return g;
+}
+
+void Renderer::AddRotors(const mjData* d) {
+  const double t = d->time;
+  const double dt = t > last_time_ ? t - last_time_ : 0.0;
+  last_time_ = t;
+  if (rotors_.empty()) return;
+  const double g = std::abs(m_->opt.gravity[2]) > 0 ? std::abs(m_->opt.gravity[2]) : 9.81;
+  const double hover_thrust = vehicle_mass_ * g / static_cast<double>(rotors_.size());
+  for (Rotor& r : rotors_) {
+    const Eigen::Vector3d p(d->site_xpos + 3 * r.site);
+    Eigen::Matrix3d R;  // site frame in world, columns = site axes
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R(i, j) = d->site_xmat[9 * r.site + 3 * i + j];
+    const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = R.col(2);
+    // propeller: visual speed ~ sqrt(thrust) like the real rotor speed
+    const double thrust = std::max(0.0, static_cast<double>(d->actuator_force[r.actuator]));
+    const double rate = 2.0 * kPi * options_.prop_rev_per_s *
+                        std::sqrt(hover_thrust > 0 ? thrust / hover_thrust : 0.0);
+    r.angle = std::fmod(r.angle + (r.spin != 0 ? r.spin : 1.0) * rate * dt, 2.0 * kPi);
+    const Eigen::Vector3d hub = p + ez * (r.height + 0.004);
+    const Eigen::Vector3d blade =
+        (std::cos(r.angle) * ex + std::sin(r.angle) * ey) * (0.95 * r.radius);
+    if (mjvGeom* gb = NewGeom(mjGEOM_CAPSULE, {{0.08f, 0.08f, 0.09f, 1.0f}})) {
+      const Eigen::Vector3d a = hub - blade, b = hub + blade;
+      mjv_makeConnector(gb, mjGEOM_CAPSULE, std::max(0.006, 0.09 * r.radius), a.x(), a.y(),
+                        a.z(), b.x(), b.y(), b.z());
+    }
+    if (r.spin == 0) continue;
+    // curved arrow: 240 degrees of arc around the rotor, head in the spin direction; it starts
+    // on the outer side (away from the vehicle centre) so the arms do not hide it
+    const double arc_r = 1.2 * r.radius;
+    const double z_lift = r.height + 0.012;
+    Eigen::Vector3d out = p;
+    if (track_body_ >= 0) out -= Eigen::Vector3d(d->xpos + 3 * track_body_);
+    const double phi0 = std::atan2(out.dot(ey), out.dot(ex)) - r.spin * 100.0 * kDeg;
+    const int nseg = 9;
+    const double span = 200.0 * kDeg;
+    const double width = std::max(0.005, 0.06 * r.radius);
+    auto arc_point = [&](double phi) {
+      return Eigen::Vector3d(p + ez * z_lift +
+                             arc_r * (std::cos(phi) * ex + std::sin(phi) * ey));
+    };
+    for (int k = 0; k < nseg; ++k) {
+      const Eigen::Vector3d a = arc_point(phi0 + r.spin * span * k / nseg);
+      const Eigen::Vector3d b = arc_point(phi0 + r.spin * span * (k + 1) / nseg);
+      if (mjvGeom* ga = NewGeom(mjGEOM_CAPSULE, r.rgba)) {
+        mjv_makeConnector(ga, mjGEOM_CAPSULE, width, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+        ga->emission = 0.4f;
+      }
+    }
+    // arrow head: tangent at the end of the arc
+    const double phi_end = phi0 + r.spin * span;
+    const Eigen::Vector3d tip = arc_point(phi_end);
+    const Eigen::Vector3d tangent =
+        r.spin * (-std::sin(phi_end) * ex + std::cos(phi_end) * ey);
+    const Eigen::Vector3d tail = tip - tangent * (0.5 * r.radius);
+    const Eigen::Vector3d head = tip + tangent * (0.25 * r.radius);
+    if (mjvGeom* gh = NewGeom(mjGEOM_ARROW, r.rgba)) {
+      mjv_makeConnector(gh, mjGEOM_ARROW, 3.0 * width, tail.x(), tail.y(), tail.z(), head.x(),
+                        head.y(), head.z());
+      gh->emission = 0.4f;
+    }
+  }
+}
+
 void Renderer::AddPath(const std::vector<Eigen::Vector3d>& path_W,
                        const std::array<float, 4>& rgba) {
   const int npoints = static_cast<int>(path_W.size());
-  if (npoints < 2 || options_.max_path_segments == 0) return;
-  // decimate evenly: at most max_path_segments segments, first and last points kept
-  const int nseg = std::min(npoints - 1, options_.max_path_segments);
+  if (npoints < 1 || options_.max_path_segments == 0) return;
   const bool line = options_.path_style == PathStyle::kLine;
   const int type = line ? mjGEOM_LINE : mjGEOM_CAPSULE;
-  const double width = line ? options_.line_width_px : options_.capsule_radius_m;
+  const double width = line ? line_width_ : options_.capsule_radius_m;
+  // a path that stays at one point (a set point) is drawn as a target: a sphere and a drop
+  // line to the floor
+  bool point = path_W[0].allFinite();
+  for (int i = 1; i < npoints && point; ++i) {
+    point = (path_W[i] - path_W[0]).squaredNorm() < 1e-12;
+  }
+  if (point) {
+    const Eigen::Vector3d& p = path_W[0];
+    std::array<float, 4> translucent = rgba;
+    translucent[3] = 0.6f;
+    if (mjvGeom* g = NewGeom(mjGEOM_SPHERE, translucent)) {
+      const mjtNum size[3] = {0.12 * vehicle_radius_, 0, 0};
+      const mjtNum pos[3] = {p.x(), p.y(), p.z()};
+      mjv_initGeom(g, mjGEOM_SPHERE, size, pos, nullptr, translucent.data());
+      g->category = mjCAT_DECOR;
+      g->objtype = mjOBJ_UNKNOWN;
+      g->objid = -1;
+      g->emission = 0.3f;
+    }
+    if (p.z() > 0.0) {
+      if (mjvGeom* g = NewGeom(type, rgba)) {
+        mjv_makeConnector(g, type, width, p.x(), p.y(), 0.0, p.x(), p.y(), p.z());
+        g->emission = line ? 1.0f : 0.3f;
+      }
+    }
+    return;
+  }
+  // decimate evenly: at most max_path_segments segments, first and last points kept
+  const int nseg = std::min(npoints - 1, options_.max_path_segments);
   int prev = 0;
   for (int s = 1; s <= nseg; ++s) {
     const int next = static_cast<int>((static_cast<long long>(s) * (npoints - 1)) / nseg);
-    if (scn_.ngeom >= scn_.maxgeom) return;
     const Eigen::Vector3d& a = path_W[prev];
     const Eigen::Vector3d& b = path_W[next];
     prev = next;
     if (!a.allFinite() || !b.allFinite()) continue;
     // a zero-length connector has no direction: skip it
     if ((b - a).squaredNorm() < 1e-18) continue;
-    mjvGeom* g = scn_.geoms + scn_.ngeom;
-    mjv_initGeom(g, type, nullptr, nullptr, nullptr, rgba.data());
+    mjvGeom* g = NewGeom(type, rgba);
+    if (g == nullptr) return;
     mjv_makeConnector(g, type, width, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-    g->category = mjCAT_DECOR;
-    g->objtype = mjOBJ_UNKNOWN;
-    g->objid = -1;
     g->emission = line ? 1.0f : 0.3f;
-    ++scn_.ngeom;
   }
 }
 
@@ -217,10 +450,11 @@ const std::vector<uint8_t>& Renderer::Render(mjData* d, const std::vector<std::s
                                              const std::vector<std::string>& hud_right) {
   if (d == nullptr) throw std::invalid_argument("Renderer::Render: null mjData");
   MakeCurrent();
-  if (cam_.type == mjCAMERA_FREE) UpdateFreeCamera(d);
+  UpdateCamera(d);
   mjv_updateScene(m_, d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
   AddPath(desired_W_, options_.desired_rgba);
   AddPath(flown_W_, options_.flown_rgba);
+  if (options_.rotor_decor) AddRotors(d);
 
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &scn_, &con_);

@@ -22,20 +22,25 @@
 
 namespace quadsim {
 
-// Where the camera looks from.
+// Where the camera looks from. Three presets are computed by the renderer (they ignore model
+// cameras of the same name, whose framing cannot know the trajectory):
+//  - "chase": follows `track_body` from a fixed world direction (azimuth/elevation), at a
+//    distance that makes the vehicle span half the image height (or `distance_m`);
+//  - "fixed": a still camera looking from azimuth/elevation at the whole scene: the desired path,
+//    the flown trail so far and the vehicle at the first frame, with `margin` to spare;
+//  - "top": straight down (world +x to the right, +y up in the image), framing the same scene.
+// Any other name selects the model camera of that name (mode, pose, fovy from the MJCF); a name
+// the model does not have falls back to "chase".
 struct CameraSpec {
-  // Name of a camera in the model ("chase", "fixed", "top", ...). When the model has a camera of
-  // this name it is used as is (its mode, pose and fovy come from the MJCF). When the name is
-  // empty or the model has no such camera, a free camera tracks `track_body` with the
-  // distance/azimuth/elevation below.
   std::string name = "chase";
-  // Body the free camera looks at (its world position xpos). Empty: the first body that has a
+  // Body the camera follows/frames (its world position xpos). Empty: the first body that has a
   // free joint, else the world origin.
   std::string track_body;
-  double distance_m = 4.0;       // free camera: distance from the look-at point [m]
-  double azimuth_deg = 135.0;    // free camera: azimuth about world +z, 0 looks along +x [deg]
-  double elevation_deg = -25.0;  // free camera: elevation, negative looks down [deg]
-  // Free camera: added to the tracked point [m, world frame] (e.g. look slightly above the body).
+  double distance_m = 0.0;       // chase: distance from the body [m]; <= 0: auto from its size
+  double azimuth_deg = 120.0;    // chase/fixed: view direction about world +z, 0 looks along +x
+  double elevation_deg = -25.0;  // chase/fixed: negative looks down [deg]
+  double margin = 0.12;          // fixed/top: fraction of the half image kept free at the edges
+  // Added to the tracked point [m, world frame] (e.g. look slightly above the body).
   Eigen::Vector3d lookat_offset_W = Eigen::Vector3d::Zero();
 };
 
@@ -52,15 +57,24 @@ struct RenderOptions {
   bool skybox = true;        // skybox texture, if the model has one
   int shadow_size = 1024;    // shadow map size [px] (m->vis.quality.shadowsize)
   int multisamples = 0;      // MSAA samples of the off-screen buffer (0: none, fastest)
-  int font_scale = mjFONTSCALE_150;  // mjtFontScale for the HUD text
+  // mjtFontScale for the HUD text; 0: by image height (100 up to 540 px, 150 up to 900, 200).
+  int font_scale = 0;
   // Budget of extra scene geoms for each path [segments]. Longer paths are decimated evenly to
   // fit (the first and last points are always kept).
   int max_path_segments = 1000;
   PathStyle path_style = PathStyle::kLine;
-  double line_width_px = 2.0;        // kLine width [px]
+  double line_width_px = 0.0;        // kLine width [px]; 0: by image height (2 px per 480 px)
   double capsule_radius_m = 0.01;    // kCapsule radius [m]
   std::array<float, 4> desired_rgba{{0.10f, 0.45f, 1.00f, 1.0f}};  // desired trajectory: blue
   std::array<float, 4> flown_rgba{{1.00f, 0.35f, 0.10f, 1.0f}};    // flown trail: orange
+  // Rotor decorations on every site-transmission actuator: a two-blade propeller turning in the
+  // rotor's spin direction (at a visual rate, `prop_rev_per_s` at hover thrust, scaled by
+  // sqrt(thrust / hover thrust) so a stopped rotor stops) and a curved arrow showing that
+  // direction in still frames. Spin direction: counter-clockwise about the site's +z axis when the
+  // actuator's yaw gear (gear[5]) is positive, i.e. the sign of the rotor in the gyroscopic sum
+  // Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (SPEC 3).
+  bool rotor_decor = true;
+  double prop_rev_per_s = 1.5;
 };
 
 // Off-screen renderer for one model. Not copyable.
@@ -110,7 +124,10 @@ class Renderer {
  private:
   void MakeCurrent() const;
   void AddPath(const std::vector<Eigen::Vector3d>& path_W, const std::array<float, 4>& rgba);
-  void UpdateFreeCamera(const mjData* d);
+  void AddRotors(const mjData* d);
+  void UpdateCamera(const mjData* d);
+  void FrameScene(const mjData* d);  // fixed/top: fit the scene once
+  mjvGeom* NewGeom(int type, const std::array<float, 4>& rgba);  // nullptr when full
 
   int width_ = 0, height_ = 0;
   RenderOptions options_;
@@ -123,6 +140,21 @@ class Renderer {
   mjvCamera cam_;
   mjrContext con_;
   int track_body_ = -1;             // free camera target body, -1: world origin
+  enum class Preset { kChase, kFixed, kTop, kModel } preset_ = Preset::kChase;
+  bool framed_ = false;             // fixed/top: framing computed
+  double vehicle_radius_ = 0.5;     // [m] bounding radius of the tracked body's subtree geoms
+  double vehicle_mass_ = 1.0;       // [kg] subtree mass of the tracked body
+  double line_width_ = 2.0;         // [px]
+  struct Rotor {
+    int actuator = -1, site = -1;
+    double spin = 0.0;          // +1 ccw about site +z, -1 cw, 0 unknown
+    double radius = 0.1;        // [m]
+    double height = 0.03;       // [m] above the site along its z axis
+    std::array<float, 4> rgba{{1, 1, 1, 1}};
+    double angle = 0.0;         // [rad] visual propeller angle
+  };
+  std::vector<Rotor> rotors_;
+  double last_time_ = 0.0;          // sim time of the previous Render (propeller animation)
   std::vector<Eigen::Vector3d> desired_W_, flown_W_;
   std::vector<uint8_t> rgb_, rgb_bottom_up_;
   std::string gl_renderer_;

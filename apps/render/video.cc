@@ -1,6 +1,7 @@
 #include "apps/render/video.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +10,7 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/error.h>
 #include <libavutil/imgutils.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -47,6 +49,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   if (options.crf < 0 || options.crf > 51) {
     throw std::invalid_argument("VideoWriter: crf must be in [0, 51]");
   }
+  const bool verbose = options.verbose || std::getenv("QUADSIM_AV_VERBOSE") != nullptr;
+  av_log_set_level(verbose ? AV_LOG_INFO : AV_LOG_ERROR);
   impl_ = std::make_unique<Impl>();
   Impl& im = *impl_;
 

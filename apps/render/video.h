@@ -16,6 +16,10 @@ struct VideoOptions {
   int crf = 23;                      // x264 constant rate factor (0 lossless .. 51 worst)
   std::string preset = "veryfast";   // x264 preset (ultrafast .. veryslow)
   int threads = 2;                   // encoder threads
+  // libav's log (x264's banner and statistics) goes to stderr only when true or when the
+  // environment variable QUADSIM_AV_VERBOSE is set; otherwise only libav errors are printed.
+  // (av_log_set_level is process-wide: the last VideoWriter opened sets it.)
+  bool verbose = false;
 };
 
 // Writes one MP4. Not copyable. Use from one thread.
