@@ -1,4 +1,4 @@
-// Shared helpers of the plugin tests (tests/test_plugin*.cc, test_models.cc): a fixture that
+// Shared helpers of the plugin tests (tests/test_plugin.cc, test_plant_*.cc): a fixture that
 // turns MuJoCo warnings into failures, model loading helpers, and a lock-step runner that flies
 // the MuJoCo plant next to the analytic plant.
 #ifndef QUADSIM_TESTS_TEST_PLUGIN_COMMON_H_
