@@ -77,8 +77,9 @@ void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::
   }
   std::fprintf(stderr, "\n\n  peak rotor speed  %.1f rad/s (limit %.1f)\n", r.peak_rotor_speed,
               r.metrics["rotor"].value("omega_max", 0.0));
-  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.*fx real time)\n", r.t_end,
-               r.wall_time, r.real_time_factor < 10 ? 2 : 0, r.real_time_factor);
+  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.*fx real time; set-up %.2f s)\n",
+               r.t_end, r.wall_time - r.setup_time, r.real_time_factor < 10 ? 2 : 0,
+               r.real_time_factor, r.setup_time);
   std::fprintf(stderr, "\n  outputs:\n");
   for (const auto& f : files) std::fprintf(stderr, "    %s\n", f.c_str());
 }

@@ -1,7 +1,10 @@
 #include "apps/runner.h"
 
+#include <sys/mman.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -126,6 +129,22 @@ class LoopHook : public ControlHook {
   FlightLog log_;
 };
 
+// The time series is written once, front to back; on first touch every 4 KiB page is a fault,
+// which on a virtual machine cost ~50 us each here (0.1 s for a 20 s flight at 1 kHz, as much as
+// a third of the flight). Transparent huge pages (when the kernel offers them on request) make
+// that a few hundred faults. Only a hint: without THP nothing changes.
+void AdviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t b = (a + kHuge - 1) & ~(kHuge - 1), e = (a + bytes) & ~(kHuge - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 const std::vector<std::string>& Columns() {
   static const std::vector<std::string> kColumns = {
       "t", "x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r",
@@ -234,6 +253,7 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   j["trajectory"] = s.trajectory;
   j["wall_time"] = r.wall_time;
   j["real_time_factor"] = r.real_time_factor;
+  j["setup_time"] = r.setup_time;
   j["frames"] = r.frames;
   nlohmann::json echo;
   try {
@@ -405,6 +425,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     const bool ideal = quad->airframe().mode == ActuationMode::kIdeal;
     if (o.keep_timeseries) {
       r.timeseries.data.reserve((n_steps / log_stride + 2) * Columns().size());
+      AdviseHugePages(r.timeseries.data.data(), r.timeseries.data.capacity() * sizeof(double));
     }
     // Outcomes only the plant side sees: a MuJoCo instability warning (diverged), or the
     // airframe sinking through the floor without ever lifting off (crashed: it cannot carry
@@ -418,6 +439,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
                       d->warning[mjWARN_BADQVEL].number;
     const long long progress_every = std::max<long long>(1, n_steps / 100);
 
+    r.setup_time = wall();  // model clone, mjData, controller, recorder: before the first step
     for (long long k = 0; k <= n_steps; ++k) {
       const double t = static_cast<double>(k) * s.dt;
       d->time = t;  // no drift from repeated addition
@@ -494,7 +516,8 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     }
     r.peak_rotor_speed = mr.peak_omega.maxCoeff();
     r.wall_time = wall();
-    r.real_time_factor = r.wall_time > 0 ? r.t_end / r.wall_time : 0.0;
+    const double flight_wall = r.wall_time - r.setup_time;
+    r.real_time_factor = flight_wall > 0 ? r.t_end / flight_wall : 0.0;
     Airframe believed = quad->airframe();
     if (s.controller_mass) believed.mass = *s.controller_mass;
     r.metrics = MetricsJson(s, mr_out, r, quad->airframe(), believed);

@@ -60,8 +60,10 @@ struct RunResult {
   Channels iae = Channels::Zero(), ise = Channels::Zero();
   Channels itae = Channels::Zero(), itse = Channels::Zero();
   double peak_rotor_speed = 0.0;  // rad/s, max over rotors and time
-  double wall_time = 0.0;         // s
-  double real_time_factor = 0.0;  // simulated s per wall s
+  double wall_time = 0.0;         // s, the whole call (setup, flight, video)
+  double setup_time = 0.0;        // s, of wall_time: model (load on first use, clone), mjData,
+                                  // controller and video set-up, before the first step
+  double real_time_factor = 0.0;  // simulated s per wall s of the flight (wall - setup)
   int frames = 0;                 // video frames written
   // The full metrics.json content (SPEC §8), including the scenario echo.
   nlohmann::json metrics;

@@ -245,7 +245,7 @@ TEST(Cli, DivergingFlightIsAResultNotACrash) {
   EXPECT_LE(m["status_time"].get<double>(), 4.0);
 }
 
-// Same scenario, two processes: identical metrics (wall time aside), bit for bit.
+// Same scenario, two processes: identical metrics (wall-clock fields aside), bit for bit.
 TEST(Cli, SameScenarioTwiceGivesIdenticalMetrics) {
   TempDir tmp;
   nlohmann::json m[2];
@@ -257,6 +257,7 @@ TEST(Cli, SameScenarioTwiceGivesIdenticalMetrics) {
     m[i] = ReadJson(out + "/metrics.json");
     m[i].erase("wall_time");
     m[i].erase("real_time_factor");
+    m[i].erase("setup_time");
   }
   EXPECT_EQ(m[0].dump(), m[1].dump());
   std::ifstream a(tmp.Path("out0/timeseries.csv")), b(tmp.Path("out1/timeseries.csv"));
