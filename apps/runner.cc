@@ -60,8 +60,25 @@ bool ContactPossible(const mjModel* m) {
   return false;
 }
 
+// True when the constraint solver can have work besides contacts: equality constraints,
+// joint or tendon limits, friction loss (none in the shipped models: one free joint).
+bool OtherConstraintsPossible(const mjModel* m) {
+  if (m->neq > 0) return true;
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_limited[j]) return true;
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    if (m->dof_frictionloss[i] > 0) return true;
+  }
+  for (int t = 0; t < m->ntendon; ++t) {
+    if (m->tendon_limited[t] || m->tendon_frictionloss[t] > 0) return true;
+  }
+  return false;
+}
+
 // The per-run model: a clone of the file's model with the scenario's mass, mode and integrator.
-std::unique_ptr<QuadModel> MakeModel(const Scenario& s) {
+// `headless` (no video): see the end.
+std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
   InstallCallbacks();
   std::unique_ptr<QuadModel> quad;
   try {
@@ -76,7 +93,20 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s) {
   m->opt.integrator = s.integrator == "euler" ? mjINT_EULER : mjINT_RK4;
   // Speed, exactly: when no two geoms can ever touch, MuJoCo's collision pass (a quarter of a
   // step's cost: broadphase with an eigen-decomposition per stage) can only find nothing.
-  if (!ContactPossible(m)) m->opt.disableflags |= mjDSBL_CONTACT;
+  const bool contact = ContactPossible(m);
+  if (!contact) m->opt.disableflags |= mjDSBL_CONTACT;
+  // Likewise the whole constraint stage when nothing can constrain the motion.
+  if (!contact && !OtherConstraintsPossible(m)) m->opt.disableflags |= mjDSBL_CONSTRAINT;
+  // Headless and nothing can touch: the geoms, cameras and lights are visual only (no contact,
+  // no fluid forces: density = viscosity = 0), and nothing reads their poses without a
+  // renderer, so this run's private copy hides them from the pipeline (mj_kinematics and
+  // mj_camlight then skip them; the per-run copy is never rendered, saved or cloned). Exact:
+  // the flight is bit-identical; it saves about a sixth of a step.
+  if (headless && !contact && m->opt.density == 0 && m->opt.viscosity == 0) {
+    m->ngeom = 0;
+    m->ncam = 0;
+    m->nlight = 0;
+  }
   return quad;
 }
 
@@ -381,7 +411,8 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
   // Bad input throws ScenarioError from here, before anything runs.
-  std::unique_ptr<QuadModel> quad = MakeModel(s);
+  const bool video = !o.video_path.empty() && s.video.enabled;
+  std::unique_ptr<QuadModel> quad = MakeModel(s, /*headless=*/!video);
   std::unique_ptr<FlightLoop> loop = MakeLoop(s, *quad);
   std::unique_ptr<Disturbance> wind = MakeWind(s);
 
@@ -413,7 +444,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     MetricsAccumulator metrics(mc);
 
     std::unique_ptr<Recorder> recorder;
-    if (!o.video_path.empty() && s.video.enabled) {
+    if (video) {
       recorder = std::make_unique<Recorder>(s, *quad, *loop, wind.get(), o);
       recorder->set_mass(quad->airframe().mass);
     }
