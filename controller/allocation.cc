@@ -27,8 +27,13 @@ Eigen::Vector4d AllocateSquares(const Airframe& airframe, double thrust,
 
 Eigen::Vector4d FeasibleSquares(const Airframe& airframe, double thrust,
                                 const Eigen::Vector3d& torque, AllocationMode mode) {
+  return FeasibleSquares(airframe, airframe.Allocation(), thrust, torque, mode);
+}
+
+Eigen::Vector4d FeasibleSquares(const Airframe& airframe, const Eigen::Matrix4d& alloc,
+                                double thrust, const Eigen::Vector3d& torque,
+                                AllocationMode mode) {
   const double s_max = airframe.omega_max * airframe.omega_max;
-  const Eigen::Matrix4d alloc = airframe.Allocation();
   const Eigen::Vector4d s1 = alloc * Eigen::Vector4d(thrust, torque.x(), torque.y(), torque.z());
   if (mode == AllocationMode::kClip) return s1.cwiseMax(0.0).cwiseMin(s_max);
   // s(f) = s0 + f d, f in [0, 1]: the largest feasible f

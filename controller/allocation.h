@@ -41,6 +41,10 @@ Eigen::Vector4d AllocateSquares(const Airframe& airframe, double thrust,
 //  the zero-yaw squares are clipped per rotor.
 Eigen::Vector4d FeasibleSquares(const Airframe& airframe, double thrust,
                                 const Eigen::Vector3d& torque, AllocationMode mode);
+// The same with the allocation matrix airframe.Allocation() computed by the caller (once).
+Eigen::Vector4d FeasibleSquares(const Airframe& airframe, const Eigen::Matrix4d& allocation,
+                                double thrust, const Eigen::Vector3d& torque,
+                                AllocationMode mode);
 
 // Motor speed loop (SPEC §4): voltage [V] in [0, V_max] that drives speed omega [rad/s] towards
 // omega_des [rad/s] through the motor model (3.42) of the airframe.

@@ -11,7 +11,7 @@ FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
                        std::unique_ptr<Trajectory> trajectory, const Airframe& airframe,
                        const ActuationConfig& actuation)
     : controller_(std::move(controller)), trajectory_(std::move(trajectory)), airframe_(airframe),
-      actuation_(actuation) {}
+      actuation_(actuation), allocation_(airframe.Allocation()) {}
 
 std::unique_ptr<FlightLoop> FlightLoop::Create(const FlightLoopConfig& config,
                                                std::string* error) {
@@ -38,14 +38,15 @@ ActuatorCommand FlightLoop::Compute(double t, const State& x, const Eigen::Vecto
   // the controller never returns non-finite values; guard anyway (never NaN to the plant)
   const double thrust = std::isfinite(out.thrust) ? out.thrust : 0.0;
   const Eigen::Vector3d torque = out.torque.allFinite() ? out.torque : Eigen::Vector3d::Zero();
-  const Eigen::Vector4d squares = AllocateSquares(airframe_, thrust, torque);
+  const Eigen::Vector4d squares =
+      allocation_ * Eigen::Vector4d(thrust, torque.x(), torque.y(), torque.z());
   ActuatorCommand cmd;
   Eigen::Vector4d feasible;
   if (actuation_.mode == ActuationMode::kIdeal) {
     feasible = squares.cwiseMax(0.0).cwiseMin(airframe_.omega_max * airframe_.omega_max);
     cmd.u = squares;
   } else {
-    feasible = FeasibleSquares(airframe_, thrust, torque, actuation_.allocation);
+    feasible = FeasibleSquares(airframe_, allocation_, thrust, torque, actuation_.allocation);
     const Eigen::Vector4d omega_des = feasible.cwiseSqrt();
     for (int i = 0; i < 4; ++i) {
       const double w = std::isfinite(omega[i]) ? omega[i] : 0.0;

@@ -111,6 +111,7 @@ class FlightLoop {
   std::unique_ptr<Trajectory> trajectory_;
   Airframe airframe_;
   ActuationConfig actuation_;
+  Eigen::Matrix4d allocation_;  // airframe_.Allocation(), inverted once (3.39)
 };
 
 }  // namespace quadsim
