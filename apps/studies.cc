@@ -131,6 +131,10 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
   loop->Reset();
   const double dt = s.dt;
   const long long n_steps = std::llround(s.duration / dt);
+  const bool ideal = plant_af.mode == ActuationMode::kIdeal;
+  constexpr double kBelowGround = 0.05;  // m, as apps/runner.cc
+  bool sank = false;
+  double sank_time = -1.0;
   FlightSample sample;
   for (long long k = 0; k <= n_steps; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -139,12 +143,21 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
     sample.t = t;
     sample.x = x.body;
     sample.omega = x.omega;
+    if (ideal) {
+      // As the MuJoCo runner logs it: the speed applied in this step's first stage.
+      for (int i = 0; i < 4; ++i) sample.omega[i] = c1.u[i] > 0.0 ? std::sqrt(c1.u[i]) : 0.0;
+    }
     metrics.Add(sample);
+    // As the MuJoCo runner: sinking below the ground without lifting off is a crash.
+    if (metrics.status() == FlightStatus::kOk && sample.x.p_W.z() < -kBelowGround) {
+      sank = true;
+      sank_time = t;
+    }
     if (o.final_error) fe.Add(t, sample.x.p_W, sample.log.ref.p);
     if (trace && (k % stride == 0 || k == n_steps)) AppendTraceRow(sample, &f.trace.data);
     f.t_end = t;
     if (k == n_steps) break;
-    if (metrics.status() != FlightStatus::kOk) break;
+    if (metrics.status() != FlightStatus::kOk || sank) break;
     if (o.cancel && o.cancel->load()) break;
     int stage = 0;
     plant.StepRK4(
@@ -159,6 +172,11 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
   f.status = ToString(mr.status);
   f.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
   f.status_reason = mr.status_reason;
+  if (sank && mr.status == FlightStatus::kOk) {
+    f.status = ToString(FlightStatus::kCrashed);
+    f.status_time = sank_time;
+    f.status_reason = "sank below the ground (Z < -0.05 m) without lifting off";
+  }
   for (int c = 0; c < kNumChannels; ++c) {
     f.iae[c] = mr.channel[c].iae;
     f.ise[c] = mr.channel[c].ise;
@@ -176,7 +194,10 @@ Flight FlyMujoco(const Scenario& s, const FlyOptions& o) {
   RunOptions ro;
   ro.keep_timeseries = o.final_error || o.trace_dt > 0.0;
   ro.cancel = o.cancel;
-  RunResult r = RunScenario(s, ro);
+  Scenario every_step = s;  // rows at every step (the trace and final error decimate them)
+  every_step.log_rate = 1.0 / s.dt;
+  every_step.video.enabled = false;
+  RunResult r = RunScenario(every_step, ro);
   Flight f;
   f.duration = s.duration;
   f.status = r.status;
@@ -566,6 +587,8 @@ std::string YamlFlow(const YAML::Node& n) {
   out << YAML::Flow << n;
   return out.c_str();
 }
+
+Airframe StudyPlantAirframe(const Scenario& s) { return PlantAirframe(s); }
 
 const char* ToString(StudyPlant plant) {
   return plant == StudyPlant::kAnalytic ? "analytic" : "mujoco";

@@ -159,6 +159,10 @@ struct Flight {
 // speeds (default: hover speed), like the runner.
 Flight Fly(const Scenario& scenario, const FlyOptions& options = {});
 
+// The airframe the plant of `scenario` has (the MJCF with the scenario's mass and actuation
+// mode). Cached; thread-safe. Throws ScenarioError when the model does not load.
+Airframe StudyPlantAirframe(const Scenario& scenario);
+
 // The metrics of a flight as JSON (status, status_time, iae/ise/itae/itse per channel,
 // chattering, peak rotor speed, final error, t_end, wall_time).
 nlohmann::json FlightJson(const Flight& f);
