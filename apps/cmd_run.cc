@@ -148,7 +148,13 @@ int RunCommand(const RunCliOptions& o) {
     WriteJson(json, r.metrics);
     files.push_back(json);
     if (s.figures) {
-      for (const auto& f : WriteFigures(dir, r.timeseries, s)) files.push_back(f);
+      std::string note;
+      if (r.status != "ok") {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s at t = %.3f s", r.status.c_str(), r.status_time);
+        note = buf;
+      }
+      for (const auto& f : WriteFigures(dir, r.timeseries, s, note)) files.push_back(f);
     }
   } catch (const std::exception& e) {
     // No half-written output: drop what this run wrote (the folder too if it made it).

@@ -40,6 +40,16 @@ std::string FormatShort(double v) {
   return buf;
 }
 
+// User text in a title of gnuplot's enhanced mode: _ ^ { } @ & ~ \ are markup, escape them.
+std::string EscapeEnhanced(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::string("_^{}@&~\\").find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string Quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
@@ -133,7 +143,7 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
 }
 
 std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& ts,
-                                      const Scenario& s) {
+                                      const Scenario& s, const std::string& note) {
   std::vector<std::string> written;
   if (ts.rows() < 2) return written;
   // The columns the figures use, in the data file's order.
@@ -203,8 +213,10 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
   };
   const char* kActual = "lw 2 lc rgb '#d95f02'";
   const char* kDesired = "lw 2 dt (8,5) lc rgb '#1b63c6'";
-  const std::string title_base = s.name + ": " + s.controller + ", " + ToString(s.actuation) +
-                                 (s.mass ? ", m = " + FormatShort(*s.mass) + " kg" : "");
+  std::string title_base = EscapeEnhanced(s.name) + ": " + s.controller + ", " +
+                           ToString(s.actuation) +
+                           (s.mass ? ", m = " + FormatShort(*s.mass) + " kg" : "");
+  if (!note.empty()) title_base += "; " + EscapeEnhanced(note);
 
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1200,900 enhanced font 'Sans,12'\n"

@@ -34,9 +34,10 @@ void WriteTimeSeriesCsv(const std::string& path, const TimeSeries& ts);
 void WriteJson(const std::string& path, const nlohmann::json& j);
 
 // The PNG figures of a run in `dir` (position, attitude, controls, rotors, path3d, and wind when
-// the scenario has wind). Returns the paths written. Throws OutputError when gnuplot fails.
+// the scenario has wind). `note` (e.g. "diverged at t = 0.084 s") is added to every title.
+// Returns the paths written. Throws OutputError when gnuplot fails.
 std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& ts,
-                                      const Scenario& scenario);
+                                      const Scenario& scenario, const std::string& note = "");
 
 }  // namespace quadsim
 
