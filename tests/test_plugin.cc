@@ -17,6 +17,7 @@
 // against the matching explicit-Euler recurrence.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -242,6 +243,46 @@ TEST_F(MujocoTest, GustMatchesAnalytic) {
     // ... and the wind did something (hover thrust cancels gravity exactly).
     EXPECT_GT((r.mujoco.p_W - x0.p_W).norm(), 0.5);
   }
+}
+
+// The other shipped wind models through both plants: steps (a jump inside an RK4 step: both
+// plants evaluate the wind at the same stage times, so they agree although neither is fourth
+// order across the jump), seeded Dryden-like turbulence and a CSV time series. Same RK4 goal.
+TEST_F(MujocoTest, WindModelsMatchAnalytic) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor_payload.xml"));
+  const std::string csv = ::testing::TempDir() + "quadsim_wind_test.csv";
+  {
+    std::ofstream out(csv);
+    out << "t,dx,dy,dz\n0,0,0,0\n0.5,1.0,-0.5,0.2\n1.2,-0.4,0.8,-0.3\n2.0,0,0,0\n";
+  }
+  std::vector<WindConfig> configs(3);
+  configs[0].type = "steps";
+  configs[0].step_times = {0.2505, 1.0};  // 0.2505 s: inside a step, between RK4 stages
+  configs[0].step_values = {Eigen::Vector3d(1.0, -0.5, 0.3), Eigen::Vector3d(-0.5, 1.0, -0.2)};
+  configs[1].type = "dryden";
+  configs[1].amplitude = Eigen::Vector3d(0.2, 0.1, 0.0);
+  configs[1].sigma = Eigen::Vector3d(1.0, 1.0, 0.5);
+  configs[1].tau = 0.3;
+  configs[1].duration = 3.0;
+  configs[1].seed = 7;
+  configs[2].type = "csv";
+  configs[2].csv_path = csv;
+  for (const WindConfig& cfg : configs) {
+    SCOPED_TRACE(cfg.type);
+    std::string err;
+    auto wind = cfg.Make(&err);
+    ASSERT_TRUE(wind) << err;
+    State x0;
+    x0.p_W = Eigen::Vector3d(0, 0, 2);
+    const Eigen::Vector4d omega = Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
+    const LockStepResult r = FlyLockStep(*quad, x0, omega, IdealCommand(omega), 2500, wind.get());
+    std::printf("[measured] wind %s: max gap %.3g m %.3g rad\n", cfg.type.c_str(),
+                r.max_position_gap, r.max_angle_gap);
+    EXPECT_LT(r.max_position_gap, kRk4PositionTol);
+    EXPECT_LT(r.max_angle_gap, kRk4AngleTol);
+    EXPECT_GT((r.mujoco.p_W - x0.p_W).norm(), 0.1);  // the wind moved it
+  }
+  std::remove(csv.c_str());
 }
 
 // A constant wind pushes exactly m*D: hover thrust, D = (1, -2, 0.5) -> p = 1/2 D t^2.
