@@ -69,7 +69,8 @@ std::map<std::string, std::string> ParseKeyValues(const std::string& text) {
 std::map<std::string, std::string> Probe(const fs::path& file, const std::string& entries,
                                          bool count_frames) {
   int status = 0;
-  const std::string cmd = std::string("ffprobe -v error ") + (count_frames ? "-count_frames " : "") +
+  const std::string cmd = std::string("ffprobe -v error ") +
+                          (count_frames ? "-count_frames " : "") +
                           "-select_streams v:0 -show_entries " + entries +
                           " -of default=nw=1 '" + file.string() + "' 2>&1";
   const std::string out = Capture(cmd, &status);
@@ -259,7 +260,9 @@ Diff Compare(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int w
 TEST_F(RenderScene, QuadrotorVisibleWhereTheCameraPutsIt) {
   constexpr int kW = 320, kH = 240;
   RenderOptions with;
-  with.shadows = false;  // a shadow would also differ between the renders; keep only the body
+  // a cast shadow would also differ between the renders: keep only the body (the blob shadow
+  // that replaces it is drawn in both)
+  with.shadows = RenderOptions::Shadows::kOff;
   RenderOptions without = with;
   without.rotor_decor = false;  // propellers and spin arrows belong to the vehicle
   for (const std::string cam : {"chase", "fixed", "top"}) {
@@ -295,7 +298,7 @@ TEST_F(RenderScene, QuadrotorVisibleWhereTheCameraPutsIt) {
 TEST_F(RenderScene, ImagesAreTheRightWayUp) {
   constexpr int kW = 320, kH = 240;
   RenderOptions opt;
-  opt.shadows = false;
+  opt.shadows = RenderOptions::Shadows::kOff;
   Place(Eigen::Vector3d(0, 0, 2.0), 0.0);
   {
     Renderer r(m_, kW, kH, opt);

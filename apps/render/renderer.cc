@@ -93,6 +93,8 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   m_->vis.global.offheight = height;
   m_->vis.quality.offsamples = std::max(0, options.multisamples);
   m_->vis.quality.shadowsize = std::max(64, options.shadow_size);
+  if (options.slices > 0) m_->vis.quality.numslices = std::max(6, options.slices);
+  if (options.stacks > 0) m_->vis.quality.numstacks = std::max(4, options.stacks);
   int font_scale = options.font_scale;
   if (font_scale <= 0) {
     font_scale = height <= 540 ? mjFONTSCALE_100 : height <= 900 ? mjFONTSCALE_150
@@ -125,7 +127,7 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   mjr_defaultContext(&con_);
   // model geoms plus decorations, plus the two paths, the set-point marker and rotor decorations
   const int maxgeom =
-      std::max(1000, m_->ngeom * 2 + 100) + 2 * options.max_path_segments + 4 + 20 * m_->nu;
+      std::max(1000, m_->ngeom * 2 + 100) + 2 * options.max_path_segments + 8 + 20 * m_->nu;
   mjv_makeScene(m_, &scn_, maxgeom);
   mjr_makeContext(m_, &con_, font_scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
@@ -140,7 +142,10 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   gl_renderer_ = renderer != nullptr ? renderer : "unknown";
 
-  scn_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
+  shadows_ = options.shadows == RenderOptions::Shadows::kOn ||
+             (options.shadows == RenderOptions::Shadows::kAuto &&
+              static_cast<long>(width) * height <= 640L * 480L);
+  scn_.flags[mjRND_SHADOW] = shadows_ ? 1 : 0;
   scn_.flags[mjRND_REFLECTION] = options.reflection ? 1 : 0;
   scn_.flags[mjRND_SKYBOX] = options.skybox ? 1 : 0;
 
@@ -351,10 +356,17 @@ void Renderer::AddRotors(const mjData* d) {
     const Eigen::Vector3d hub = p + ez * (r.height + 0.004);
     const Eigen::Vector3d blade =
         (std::cos(r.angle) * ex + std::sin(r.angle) * ey) * (0.95 * r.radius);
-    if (mjvGeom* gb = NewGeom(mjGEOM_CAPSULE, {{0.08f, 0.08f, 0.09f, 1.0f}})) {
-      const Eigen::Vector3d a = hub - blade, b = hub + blade;
-      mjv_makeConnector(gb, mjGEOM_CAPSULE, std::max(0.006, 0.09 * r.radius), a.x(), a.y(),
-                        a.z(), b.x(), b.y(), b.z());
+    if (mjvGeom* gb = NewGeom(mjGEOM_BOX, {{0.08f, 0.08f, 0.09f, 1.0f}})) {
+      // a flat box along the blade (cheaper than a capsule): axes blade, ez x blade, ez
+      const Eigen::Vector3d u = blade.normalized(), v = ez.cross(u);
+      const double half_w = std::max(0.006, 0.09 * r.radius);
+      const mjtNum size[3] = {0.95 * r.radius, half_w, 0.3 * half_w};
+      const mjtNum pos[3] = {hub.x(), hub.y(), hub.z()};
+      const mjtNum mat[9] = {u.x(), v.x(), ez.x(), u.y(), v.y(), ez.y(), u.z(), v.z(), ez.z()};
+      mjv_initGeom(gb, mjGEOM_BOX, size, pos, mat, gb->rgba);
+      gb->category = mjCAT_DECOR;
+      gb->objtype = mjOBJ_UNKNOWN;
+      gb->objid = -1;
     }
     if (r.spin == 0) continue;
     // curved arrow: 240 degrees of arc around the rotor, head in the spin direction; it starts
@@ -374,9 +386,11 @@ void Renderer::AddRotors(const mjData* d) {
     for (int k = 0; k < nseg; ++k) {
       const Eigen::Vector3d a = arc_point(phi0 + r.spin * span * k / nseg);
       const Eigen::Vector3d b = arc_point(phi0 + r.spin * span * (k + 1) / nseg);
-      if (mjvGeom* ga = NewGeom(mjGEOM_CAPSULE, r.rgba)) {
-        mjv_makeConnector(ga, mjGEOM_CAPSULE, width, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-        ga->emission = 0.4f;
+      // unlit lines: a capsule costs hundreds of triangles in the software renderer
+      if (mjvGeom* ga = NewGeom(mjGEOM_LINE, r.rgba)) {
+        mjv_makeConnector(ga, mjGEOM_LINE, 1.5 * line_width_, a.x(), a.y(), a.z(), b.x(), b.y(),
+                          b.z());
+        ga->emission = 1.0f;
       }
     }
     // arrow head: tangent at the end of the arc
@@ -455,6 +469,19 @@ const std::vector<uint8_t>& Renderer::Render(mjData* d, const std::vector<std::s
   AddPath(desired_W_, options_.desired_rgba);
   AddPath(flown_W_, options_.flown_rgba);
   if (options_.rotor_decor) AddRotors(d);
+  if (!shadows_ && track_body_ > 0) {
+    // blob shadow: a dark translucent disc on the floor under the vehicle, fainter with height
+    const double* p = d->xpos + 3 * track_body_;
+    const float alpha = static_cast<float>(0.45 / (1.0 + 0.15 * std::max(0.0, p[2])));
+    if (mjvGeom* g = NewGeom(mjGEOM_CYLINDER, {{0.0f, 0.0f, 0.0f, alpha}})) {
+      const mjtNum size[3] = {0.75 * vehicle_radius_, 0.001, 0};
+      const mjtNum pos[3] = {p[0], p[1], 0.002};
+      mjv_initGeom(g, mjGEOM_CYLINDER, size, pos, nullptr, g->rgba);
+      g->category = mjCAT_DECOR;
+      g->objtype = mjOBJ_UNKNOWN;
+      g->objid = -1;
+    }
+  }
 
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &scn_, &con_);

@@ -52,16 +52,24 @@ enum class PathStyle {
 
 // Fixed at construction: quality/speed trade-offs of the software renderer.
 struct RenderOptions {
-  bool shadows = true;       // shadow mapping (costs one extra depth pass per light)
+  // Shadow mapping: MuJoCo renders the scene once more per shadow-casting light, which about
+  // doubles the software renderer's cost. kAuto: on up to 640x480 (0.31 Mpx), off above, where
+  // a soft blob under the vehicle stands in (as it does whenever shadows are off).
+  enum class Shadows { kOff, kOn, kAuto };
+  Shadows shadows = Shadows::kAuto;
   bool reflection = false;   // reflective floor (costs one extra scene pass)
   bool skybox = true;        // skybox texture, if the model has one
   int shadow_size = 1024;    // shadow map size [px] (m->vis.quality.shadowsize)
   int multisamples = 0;      // MSAA samples of the off-screen buffer (0: none, fastest)
+  // Tessellation of spheres, capsules and cylinders (m->vis.quality.numslices/numstacks); the
+  // software renderer pays per triangle. 0: keep the model's values.
+  int slices = 16;
+  int stacks = 8;
   // mjtFontScale for the HUD text; 0: by image height (100 up to 540 px, 150 up to 900, 200).
   int font_scale = 0;
   // Budget of extra scene geoms for each path [segments]. Longer paths are decimated evenly to
   // fit (the first and last points are always kept).
-  int max_path_segments = 1000;
+  int max_path_segments = 300;
   PathStyle path_style = PathStyle::kLine;
   double line_width_px = 0.0;        // kLine width [px]; 0: by image height (2 px per 480 px)
   double capsule_radius_m = 0.01;    // kCapsule radius [m]
@@ -120,6 +128,7 @@ class Renderer {
   int height() const { return height_; }
   // OpenGL renderer string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   const std::string& gl_renderer() const { return gl_renderer_; }
+  bool shadows() const { return shadows_; }
 
  private:
   void MakeCurrent() const;
@@ -145,6 +154,7 @@ class Renderer {
   double vehicle_radius_ = 0.5;     // [m] bounding radius of the tracked body's subtree geoms
   double vehicle_mass_ = 1.0;       // [kg] subtree mass of the tracked body
   double line_width_ = 2.0;         // [px]
+  bool shadows_ = true;             // shadow mapping on
   struct Rotor {
     int actuator = -1, site = -1;
     double spin = 0.0;          // +1 ccw about site +z, -1 cw, 0 unknown

@@ -1,9 +1,15 @@
 #include "apps/render/video.h"
 
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -34,6 +40,16 @@ struct VideoWriter::Impl {
   AVPacket* pkt = nullptr;
   SwsContext* sws = nullptr;
   bool header_written = false;
+
+  // encoder thread: frames in `queue` (oldest first), spare buffers in `spare`
+  std::thread worker;
+  std::mutex mu;
+  std::condition_variable cv_work, cv_space;
+  std::deque<std::vector<uint8_t>> queue;
+  std::vector<std::vector<uint8_t>> spare;
+  bool stop = false;        // no more frames: finish the queue and exit
+  std::string error;        // the first encoder error ("" none)
+  int encoded = 0;          // frames encoded by the worker
 };
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height,
@@ -122,6 +138,54 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   const int* coeffs = sws_getCoefficients(SWS_CS_ITU709);
   sws_setColorspaceDetails(im.sws, coeffs, /*srcRange=*/1, coeffs, /*dstRange=*/0, 0, 1 << 16,
                            1 << 16);
+  if (options.queue > 0) im.worker = std::thread([this] { WorkerLoop(); });
+}
+
+std::string VideoWriter::Encode(const uint8_t* rgb24, int index) {
+  Impl& im = *impl_;
+  // the encoder may still hold a reference to the previous frame's buffers
+  int rc = av_frame_make_writable(im.frame);
+  if (rc < 0) return "cannot make the frame writable: " + AvError(rc);
+  const uint8_t* src[1] = {rgb24};
+  const int src_stride[1] = {3 * width_};
+  sws_scale(im.sws, src, src_stride, 0, height_, im.frame->data, im.frame->linesize);
+  im.frame->pts = index;
+  rc = avcodec_send_frame(im.enc, im.frame);
+  if (rc < 0) return "encoding frame " + std::to_string(index) + " failed: " + AvError(rc);
+  rc = Drain(false);
+  if (rc < 0) return "writing packets failed: " + AvError(rc);
+  return "";
+}
+
+void VideoWriter::WorkerLoop() {
+  Impl& im = *impl_;
+  std::unique_lock<std::mutex> lock(im.mu);
+  while (true) {
+    im.cv_work.wait(lock, [&] { return im.stop || !im.queue.empty(); });
+    if (im.queue.empty()) return;  // stop and nothing left
+    std::vector<uint8_t> buf = std::move(im.queue.front());
+    im.queue.pop_front();
+    const int index = im.encoded;
+    const bool failed = !im.error.empty();
+    lock.unlock();
+    // after an error the remaining frames are dropped (the video is discarded anyway)
+    const std::string error = failed ? std::string() : Encode(buf.data(), index);
+    lock.lock();
+    if (!error.empty() && im.error.empty()) im.error = error;
+    ++im.encoded;
+    im.spare.push_back(std::move(buf));
+    im.cv_space.notify_one();
+  }
+}
+
+void VideoWriter::StopWorker() {
+  if (impl_ == nullptr || !impl_->worker.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    impl_->stop = true;
+  }
+  impl_->cv_work.notify_one();
+  impl_->worker.join();
 }
 
 VideoWriter::~VideoWriter() {
@@ -131,6 +195,7 @@ VideoWriter::~VideoWriter() {
 
 void VideoWriter::Cleanup() {
   if (impl_ == nullptr) return;
+  StopWorker();
   Impl& im = *impl_;
   sws_freeContext(im.sws);
   im.sws = nullptr;
@@ -146,6 +211,11 @@ void VideoWriter::Cleanup() {
 
 void VideoWriter::Abort() {
   if (state_ == State::kClosed && close_ok_) return;  // the video is final: keep it
+  if (impl_ != nullptr) {
+    // the encoder thread drops what is still queued
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    if (impl_->error.empty()) impl_->error = "aborted";
+  }
   Cleanup();
   std::remove(tmp_path_.c_str());
   if (state_ == State::kOpen) state_ = State::kFailed;
@@ -190,18 +260,37 @@ void VideoWriter::WriteFrame(const uint8_t* rgb24) {
   }
   if (rgb24 == nullptr) throw std::invalid_argument("VideoWriter::WriteFrame: null frame");
   Impl& im = *impl_;
-  // the encoder may still hold a reference to the previous frame's buffers
-  int rc = av_frame_make_writable(im.frame);
-  if (rc < 0) Fail("cannot make the frame writable: " + AvError(rc));
-  const uint8_t* src[1] = {rgb24};
-  const int src_stride[1] = {3 * width_};
-  sws_scale(im.sws, src, src_stride, 0, height_, im.frame->data, im.frame->linesize);
-  im.frame->pts = frames_written_;
-  rc = avcodec_send_frame(im.enc, im.frame);
-  if (rc < 0) Fail("encoding frame " + std::to_string(frames_written_) + " failed: " + AvError(rc));
+  if (!im.worker.joinable()) {
+    const std::string error = Encode(rgb24, frames_written_);
+    if (!error.empty()) Fail(error);
+    ++frames_written_;
+    return;
+  }
+  const size_t bytes = static_cast<size_t>(width_) * height_ * 3;
+  std::vector<uint8_t> buf;
+  {
+    std::unique_lock<std::mutex> lock(im.mu);
+    im.cv_space.wait(lock, [&] {
+      return !im.error.empty() || static_cast<int>(im.queue.size()) < options_.queue;
+    });
+    if (!im.error.empty()) {
+      const std::string error = im.error;
+      lock.unlock();
+      Fail(error);
+    }
+    if (!im.spare.empty()) {
+      buf = std::move(im.spare.back());
+      im.spare.pop_back();
+    }
+  }
+  buf.resize(bytes);
+  std::memcpy(buf.data(), rgb24, bytes);
+  {
+    std::lock_guard<std::mutex> lock(im.mu);
+    im.queue.push_back(std::move(buf));
+  }
+  im.cv_work.notify_one();
   ++frames_written_;
-  rc = Drain(false);
-  if (rc < 0) Fail("writing packets failed: " + AvError(rc));
 }
 
 bool VideoWriter::Close(std::string* error) {
@@ -214,9 +303,13 @@ bool VideoWriter::Close(std::string* error) {
     return close_ok_;
   }
   Impl& im = *impl_;
-  std::string message;
-  int rc = avcodec_send_frame(im.enc, nullptr);  // enter draining mode
-  if (rc < 0) message = "flushing the encoder failed: " + AvError(rc);
+  StopWorker();  // encodes what is queued
+  std::string message = im.error;
+  int rc = 0;
+  if (message.empty()) {
+    rc = avcodec_send_frame(im.enc, nullptr);  // enter draining mode
+    if (rc < 0) message = "flushing the encoder failed: " + AvError(rc);
+  }
   if (message.empty()) {
     rc = Drain(true);
     if (rc < 0) message = "writing packets failed: " + AvError(rc);

@@ -15,14 +15,18 @@ struct VideoOptions {
   int fps = 30;                      // frame rate [frames/s]; duration = frames / fps exactly
   int crf = 23;                      // x264 constant rate factor (0 lossless .. 51 worst)
   std::string preset = "veryfast";   // x264 preset (ultrafast .. veryslow)
-  int threads = 2;                   // encoder threads
+  int threads = 2;                   // x264 threads
+  // Frames waiting for the encoder thread: WriteFrame copies the frame into this bounded queue
+  // and returns, so that rendering the next frame overlaps colour conversion and encoding of
+  // this one. 0: encode in the caller's thread.
+  int queue = 3;
   // libav's log (x264's banner and statistics) goes to stderr only when true or when the
   // environment variable QUADSIM_AV_VERBOSE is set; otherwise only libav errors are printed.
   // (av_log_set_level is process-wide: the last VideoWriter opened sets it.)
   bool verbose = false;
 };
 
-// Writes one MP4. Not copyable. Use from one thread.
+// Writes one MP4. Not copyable. Use from one thread (the writer has its own encoder thread).
 class VideoWriter {
  public:
   // Opens the encoder and the temporary output file `path + ".tmp"`. Width and height [px] must
@@ -34,9 +38,11 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Encodes one RGB24 frame (top row first, width*height*3 bytes). Throws std::runtime_error on
-  // an encoder/file error (the writer is then failed: the temporary file is deleted and later
-  // calls throw) and std::invalid_argument for a wrong buffer size.
+  // Encodes one RGB24 frame (top row first, width*height*3 bytes); the pixels are copied, the
+  // caller may reuse its buffer at once. Throws std::runtime_error on an encoder/file error
+  // (with the encoder thread: reported by the next WriteFrame or by Close; the writer is then
+  // failed, the temporary file deleted, later calls throw) and std::invalid_argument for a wrong
+  // buffer size.
   void WriteFrame(const uint8_t* rgb24);
   void WriteFrame(const std::vector<uint8_t>& rgb24);
 
@@ -56,8 +62,11 @@ class VideoWriter {
  private:
   struct Impl;
   void Fail(const std::string& message);  // cleans up, then throws std::runtime_error
-  void Cleanup();                         // frees all libav objects
+  void Cleanup();                         // stops the encoder thread, frees all libav objects
   int Drain(bool flushing);               // sends ready packets to the muxer; <0 on error
+  std::string Encode(const uint8_t* rgb24, int index);  // "" or the error
+  void WorkerLoop();                      // the encoder thread
+  void StopWorker();                      // lets the encoder thread finish the queue, joins
 
   std::string path_, tmp_path_, encoder_name_;
   int width_ = 0, height_ = 0;
