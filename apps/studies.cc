@@ -163,7 +163,7 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
     plant.StepRK4(
         t, dt,
         [&](double ts, const PlantState& xs) {
-          if (stage++ == 0) return c1;
+          if (stage++ == 0 || o.zero_order_hold) return c1;
           return loop->Compute(ts, xs.body, xs.omega, nullptr);
         },
         &x);
@@ -627,6 +627,9 @@ Flight Fly(const Scenario& s, const FlyOptions& o) {
       f.error = e.what();
     }
   } else {
+    if (o.zero_order_hold) {
+      throw ScenarioError(s.file + ": zero-order hold is available on the analytic plant only");
+    }
     f = FlyMujoco(s, o);
   }
   f.wall_time =
