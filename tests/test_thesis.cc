@@ -80,6 +80,11 @@ TEST(Thesis, Circle532) {
   ExpectWithin(r.iae[0], 0.2785, kRel, "IAE X");
   ExpectWithin(r.iae[1], 0.3222, kRel, "IAE Y");
   ExpectWithin(r.iae[2], 1.9418, kRel, "IAE Z");
+  // the height is a step (0 -> 3 m): §5.3.2 gives rise 1.1855 s, settling 1.5034 s (held to the
+  // same 3 % as the set point's), overshoot 0.0380 m (0.005 m, as the set point's)
+  ExpectWithin(Metric(r, "rise_time", "z"), 1.1855, kRel, "circle rise Z");
+  ExpectWithin(Metric(r, "settling_time", "z"), 1.5034, kRel, "circle settling Z");
+  EXPECT_NEAR(Metric(r, "overshoot", "z"), 0.0380, 0.005);
 }
 
 TEST(Thesis, Eight533) {
@@ -89,6 +94,10 @@ TEST(Thesis, Eight533) {
   std::printf("[ thesis ] eight IAE Y ours %.4f thesis 0.1071 (not asserted)\n", r.iae[1]);
   ExpectWithin(r.iae[0], 0.5381, kRel, "IAE X");
   ExpectWithin(r.iae[2], 1.0575, kRel, "IAE Z");
+  // §5.3.3: height step 0 -> 2 m, rise 0.9326 s, settling 1.1721 s, overshoot 0.0379 m
+  ExpectWithin(Metric(r, "rise_time", "z"), 0.9326, kRel, "eight rise Z");
+  ExpectWithin(Metric(r, "settling_time", "z"), 1.1721, kRel, "eight settling Z");
+  EXPECT_NEAR(Metric(r, "overshoot", "z"), 0.0379, 0.005);
 }
 
 TEST(Thesis, CircleMassSweep541) {
