@@ -4,8 +4,10 @@
 //
 //   build/tests/bench_flight               # prints wall time, real-time factor, and the ratio
 //
-// Counters: rtf = simulated seconds per wall second; ratio (BM_Flight only) = flight wall time /
-// bare mj_step wall time for the same 20000 steps (measured first, in the same process).
+// Counters: rtf = simulated seconds per wall second; ratio_to_bare = flight wall time / bare
+// mj_step wall time for the same 20000 steps on the model as RunScenario flies it
+// (BM_BareMjStep/1, measured first, in the same process). The CPU column is the better figure
+// on a shared machine.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -35,16 +37,26 @@ Scenario FlightScenario() {
                                        "duration=20", "dt=0.001", "integrator=rk4"});
 }
 
-double g_bare_seconds = 0.0;  // per 20 s flight, from BM_BareMjStep
+double g_bare_seconds = 0.0;  // per 20 s flight, from BM_BareMjStep (the model as flown)
 
-// Bare MuJoCo: the same model file, RK4, 1 ms, no quadsim callbacks, constant hover control.
+// Bare MuJoCo: the same model file, RK4, 1 ms, no quadsim callbacks, zero control, starting high
+// enough to fall freely for 20 s. state.range(0) == 1: the model as RunScenario flies it headless
+// (apps/runner.cc: contact and constraint stages disabled when nothing can touch, visual-only
+// geoms, cameras and lights hidden); 0: the shipped model untouched.
 void BM_BareMjStep(benchmark::State& state) {
+  const bool as_flown = state.range(0) == 1;
   const Scenario s = FlightScenario();
   InstallCallbacks();  // error handlers; the callbacks are removed below
   std::unique_ptr<QuadModel> quad = QuadModel::Load(s.model);
   mjModel* m = quad->mutable_model();
   m->opt.timestep = kDt;
   m->opt.integrator = mjINT_RK4;
+  if (as_flown) {
+    m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
+    m->ngeom = 0;
+    m->ncam = 0;
+    m->nlight = 0;
+  }
   UninstallCallbacks();
   mjData* d = mj_makeData(m);
   const long n = std::lround(kDuration / kDt);
@@ -53,8 +65,7 @@ void BM_BareMjStep(benchmark::State& state) {
   for (auto _ : state) {
     mj_resetData(m, d);
     for (int i = 0; i < m->nu; ++i) d->ctrl[i] = 0.0;
-    // start high enough to fall freely for 20 s (no floor contact: the flight has none either)
-    d->qpos[m->jnt_qposadr[0] + 2] = 1e4;
+    d->qpos[m->jnt_qposadr[0] + 2] = 1e4;  // free fall, no floor contact
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < n; ++k) mj_step(m, d);
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -64,14 +75,14 @@ void BM_BareMjStep(benchmark::State& state) {
   int warnings = 0;
   for (int i = 0; i < mjNWARNING; ++i) warnings += d->warning[i].number;
   state.counters["mujoco_warnings"] = warnings;
-  state.counters["z_end"] = d->qpos[m->jnt_qposadr[0] + 2];
   mj_deleteData(d);
   InstallCallbacks();
-  g_bare_seconds = total / flights;
-  state.counters["rtf"] = kDuration / g_bare_seconds;
-  state.counters["us_per_step"] = 1e6 * g_bare_seconds / n;
+  const double per = total / flights;
+  if (as_flown) g_bare_seconds = per;
+  state.counters["rtf"] = kDuration / per;
+  state.counters["us_per_step"] = 1e6 * per / n;
 }
-BENCHMARK(BM_BareMjStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_BareMjStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // The full closed loop through RunScenario (MuJoCo plant, flight loop in mjcb_control).
 void BM_Flight(benchmark::State& state) {
