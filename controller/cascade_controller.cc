@@ -61,13 +61,13 @@ double CascadeController::ChannelAccel(int ch, double e, double e_dot, double r_
 }
 
 CascadeController::Translational CascadeController::ComputeTranslational(const State& x,
-                                                                         const Reference& r) const {
+                                                                         const Reference& r,
+                                                                         double u_z) const {
   Translational out;
   const double m = airframe_.mass, g = airframe_.gravity;
   const Eigen::Vector3d e = x.p_W - r.p, e_dot = x.v_W - r.v;
   Eigen::Vector3d acc;
   for (int i = 0; i < 3; ++i) acc[i] = ChannelAccel(i, e[i], e_dot[i], r.a[i], &out.sliding[i]);
-  const double u_z = std::cos(x.euler.x()) * std::cos(x.euler.y());
   if (!(u_z > kMinTilt)) return out;  // invalid: (4.52) divides by u_z
   out.thrust_raw = m * (g + acc.z()) / u_z;
   if (!std::isfinite(out.thrust_raw)) return out;
@@ -92,7 +92,11 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
   ControlOutput out;
   if (!x.AllFinite() || !ReferenceFinite(r) || !omega.allFinite()) return out;  // zeros
 
-  const Translational tr = ComputeTranslational(x, r);
+  // sin/cos of phi and theta, once per evaluation (libm calls are not merged by the compiler)
+  const Eigen::Vector3d& eta = x.euler;
+  const double sp = std::sin(eta.x()), cp = std::cos(eta.x());
+  const double st = std::sin(eta.y()), ct = std::cos(eta.y());
+  const Translational tr = ComputeTranslational(x, r, cp * ct);
   out.sliding = tr.sliding;
   out.valid = tr.valid;
   // fallback on invalid translational output: level attitude, no thrust
@@ -102,7 +106,6 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
                                             : 0.0;
 
   // attitude: eta = (phi, theta, psi); derivatives of the desired angles from the differentiator
-  const Eigen::Vector3d& eta = x.euler;
   const Eigen::Vector3d eta_des(phi_des, theta_des, r.psi);
   const Eigen::Vector2d& d1 = differentiator_.rate();
   const Eigen::Vector2d& d2 = differentiator_.accel();
@@ -111,8 +114,11 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
   out.euler_des = eta_des;
 
   const Eigen::Vector3d& w = x.w_B;
-  const Eigen::Matrix3d tm_inv = EulerRateFromBodyRate(eta);  // T_M^-1 (4.19)
-  if (!(std::abs(std::cos(eta.y())) > kMinTilt)) {
+  // T_M^-1 (4.19), as EulerRateFromBodyRate(eta)
+  const double tt = std::tan(eta.y());
+  Eigen::Matrix3d tm_inv;
+  tm_inv << 1, sp * tt, cp * tt, 0, cp, -sp, 0, sp / ct, cp / ct;
+  if (!(std::abs(ct) > kMinTilt)) {
     out.valid = false;
     out.torque.setZero();
     return out;
@@ -133,8 +139,10 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
       (inertia.y() - inertia.z()) / inertia.x() * w.y() * w.z() - jr / inertia.x() * w.y() * omega_r,
       (inertia.z() - inertia.x()) / inertia.y() * w.x() * w.z() + jr / inertia.y() * w.x() * omega_r,
       (inertia.x() - inertia.y()) / inertia.z() * w.x() * w.y());
-  const Eigen::Matrix3d tm = BodyRateFromEulerRate(eta);
-  const Eigen::Matrix3d tm_inv_dot = EulerRateMatrixDot(eta, eta_dot);
+  // T_M (4.18), as BodyRateFromEulerRate(eta)
+  Eigen::Matrix3d tm;
+  tm << 1, 0, -st, 0, cp, ct * sp, 0, -sp, ct * cp;
+  const Eigen::Matrix3d tm_inv_dot = EulerRateMatrixDot(sp, cp, st, ct, eta_dot);
   const Eigen::Vector3d w_dot_des = tm * (g_r - tm_inv_dot * w);
   Eigen::Vector3d tau = inertia.cwiseProduct(w_dot_des - a_vec);
   const double t_rp = airframe_.RollPitchTorqueMax(), t_y = airframe_.YawTorqueMax();
@@ -152,7 +160,8 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
 void CascadeController::CommitStep(double t, const State& x, const Reference& r,
                                    const Eigen::Vector4d& /*omega*/) {
   if (!x.AllFinite() || !ReferenceFinite(r)) return;
-  const Translational tr = ComputeTranslational(x, r);
+  const Translational tr =
+      ComputeTranslational(x, r, std::cos(x.euler.x()) * std::cos(x.euler.y()));
   if (!tr.angles_ok) return;  // keep the last good derivatives
   differentiator_.Commit(t, Eigen::Vector2d(tr.angles.phi, tr.angles.theta));
 }

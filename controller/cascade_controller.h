@@ -68,7 +68,8 @@ class CascadeController : public Controller {
     DesiredAngles angles;
     Eigen::Vector3d sliding = Eigen::Vector3d::Zero();
   };
-  Translational ComputeTranslational(const State& x, const Reference& r) const;
+  // u_z = cos(phi) cos(theta) of the state (passed in: Compute has the trig already).
+  Translational ComputeTranslational(const State& x, const Reference& r, double u_z) const;
 
   Airframe airframe_;
   Gains gains_;

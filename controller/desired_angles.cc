@@ -24,8 +24,12 @@ DesiredAngles ComputeDesiredAngles(double u_x, double u_y, double psi, double u_
 
 Eigen::Matrix3d EulerRateMatrixDot(const Eigen::Vector3d& euler,
                                    const Eigen::Vector3d& euler_dot) {
-  const double sp = std::sin(euler.x()), cp = std::cos(euler.x());
-  const double st = std::sin(euler.y()), ct = std::cos(euler.y());
+  return EulerRateMatrixDot(std::sin(euler.x()), std::cos(euler.x()), std::sin(euler.y()),
+                            std::cos(euler.y()), euler_dot);
+}
+
+Eigen::Matrix3d EulerRateMatrixDot(double sp, double cp, double st, double ct,
+                                   const Eigen::Vector3d& euler_dot) {
   const double tt = st / ct, sec2 = 1.0 / (ct * ct);
   const double pd = euler_dot.x(), td = euler_dot.y();
   Eigen::Matrix3d m;

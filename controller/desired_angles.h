@@ -25,6 +25,9 @@ DesiredAngles ComputeDesiredAngles(double u_x, double u_y, double psi, double u_
 // d(T_M^-1)/dt for Euler angles `euler` and Euler rates `euler_dot` (derived analytically from
 // (4.19); only phi_dot and theta_dot enter).
 Eigen::Matrix3d EulerRateMatrixDot(const Eigen::Vector3d& euler, const Eigen::Vector3d& euler_dot);
+// The same from sin/cos of phi (sp, cp) and theta (st, ct) computed by the caller.
+Eigen::Matrix3d EulerRateMatrixDot(double sp, double cp, double st, double ct,
+                                   const Eigen::Vector3d& euler_dot);
 
 // Derivatives of (phi_des, theta_des), advanced once per step (Commit) and read at any stage.
 //  backward: d1_k = (y_k - y_{k-1}) / dt_k, d2_k = (d1_k - d1_{k-1}) / dt_k, with y_{-1} = y_0 and
