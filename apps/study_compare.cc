@@ -75,6 +75,14 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
     items.push_back({"SMC " + G10(spec.heavy_mass) + " kg", "smc", items[1].gains,
                      spec.heavy_mass});
   }
+  const char* kOption[] = {"--gains-bsmc", "--gains-smc", "--gains-bsc"};
+  for (int i = 0; i < 3; ++i) {
+    std::error_code ec;
+    if (!fs::is_regular_file(items[i].gains, ec)) {
+      throw ScenarioError(std::string("compare: key '") + kOption[i] +
+                          "': file not found: " + items[i].gains);
+    }
+  }
   std::vector<CompareRun> runs;
   const std::size_t n_stage = items.size();
   if (spec.hold) {

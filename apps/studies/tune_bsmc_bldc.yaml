@@ -1,0 +1,21 @@
+# BSMC tuned for the physical plant: bldc actuation (BLDC motor ODE (3.42), speed and voltage
+# limits, motor speed loop; SPEC §4), where the thesis's Table 5-2 gains diverge within 0.1 s.
+# The weighted set spans the thesis's load range: the circle (20 s) at 0.5, 1.5, 10 and 18 kg.
+# The swarm starts around the Table 5-2 gains (log-uniform within a factor 4 of each).
+controller: bsmc
+gains: ../gains/thesis.yaml
+init: around_start
+init_spread: 3
+tune: all
+bounds: [0, 100]
+plant: analytic
+actuation: bldc
+duration: 20
+objective: {index: iae, failure_penalty: 1000}
+scenarios:
+  - {file: ../scenarios/circle.yaml, weight: 1, set: {mass: 0.5}}
+  - {file: ../scenarios/circle.yaml, weight: 1, set: {mass: 1.5}}
+  - {file: ../scenarios/circle.yaml, weight: 1, set: {mass: 10}}
+  - {file: ../scenarios/circle.yaml, weight: 1, set: {mass: 18}}
+pso: {swarm: 40, iterations: 100, seed: 1}
+verify: true
