@@ -1,10 +1,12 @@
 // The analytic plant against closed-form solutions of (3.40)/(3.42).
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "controller/airframe.h"
 #include "controller/analytic_plant.h"
+#include "controller/wind.h"
 
 namespace quadsim {
 namespace {
@@ -86,6 +88,85 @@ TEST(AnalyticPlantTest, BldcSpeedReachesSteadyState) {
   EXPECT_NEAR(m.SteadyVoltage(w_ss), v, 1e-9);
   // The SPEC's default supply limit: the steady voltage at Omega_max, 96.6 V.
   EXPECT_NEAR(a.VMax(), 96.6, 0.05);
+}
+
+// GIVEN the plus layout WHEN the mixer is built from the rotor positions THEN it is (3.38):
+// T = K_T sum s_i, tau_phi = l K_T (s4 - s2), tau_theta = l K_T (s3 - s1),
+// tau_psi = K_D (s1 - s2 + s3 - s4); and the allocation is its inverse (3.39). Exact
+// arithmetic on the same doubles up to one rounding: 1e-15 relative.
+TEST(AnalyticPlantTest, PlusMixerIs338) {
+  const Airframe a = Airframe::Thesis();
+  const double kt = a.k_t, kd = a.k_d, l = a.arm_length;
+  Eigen::Matrix4d expected;
+  expected << kt, kt, kt, kt,
+              0, -l * kt, 0, l * kt,
+              -l * kt, 0, l * kt, 0,
+              kd, -kd, kd, -kd;
+  EXPECT_LT((a.Mixer() - expected).norm(), 1e-15 * expected.norm());
+  EXPECT_LT((a.Allocation() * a.Mixer() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
+}
+
+// GIVEN body rates (P, Q, 0), I_xx = I_yy (so w x I w = 0 for R = 0) and rotors with
+// Omega_r = 20 rad/s whose roll and pitch torques cancel WHEN the derivative is evaluated THEN
+// P_dot = -(J_r/I_xx) Q Omega_r and Q_dot = +(J_r/I_yy) P Omega_r (SPEC §3, (3.26)) exactly.
+TEST(AnalyticPlantTest, GyroscopicTermHasTheSpecSigns) {
+  const Airframe a = Airframe::Thesis();
+  AnalyticPlant plant(a);
+  PlantState x;
+  x.body.w_B = Eigen::Vector3d(0.5, -0.25, 0.0);
+  ActuatorCommand u;
+  const Eigen::Vector4d omega(310, 300, 310, 300);
+  u.u = omega.cwiseProduct(omega);
+  const Vector16d dx = plant.Derivative(0.0, x, u);
+  const double omega_r = 20.0;
+  EXPECT_NEAR(dx[6], -a.j_r / a.inertia.x() * (-0.25) * omega_r, 1e-15);
+  EXPECT_NEAR(dx[7], a.j_r / a.inertia.y() * 0.5 * omega_r, 1e-15);
+  EXPECT_GT(dx[6], 0.0);  // Q < 0, Omega_r > 0: P grows
+}
+
+// GIVEN a constant disturbance D WHEN hovering THEN D is an acceleration added to the COM's
+// (SPEC §3: the appendix code adds Fx, Fy, Fz to x_ddot), independent of the mass.
+TEST(AnalyticPlantTest, DisturbanceIsAnAcceleration) {
+  struct Constant : Disturbance {
+    Eigen::Vector3d Accel_W(double, const Eigen::Vector3d&) const override {
+      return Eigen::Vector3d(0.3, -0.2, 0.1);
+    }
+    std::string Describe() const override { return "test"; }
+  } wind;
+  for (double mass : {0.5, 1.5, 18.0}) {
+    Airframe a = Airframe::Thesis();
+    a.mass = mass;
+    AnalyticPlant plant(a, &wind);
+    PlantState x;
+    ActuatorCommand u;
+    u.u.setConstant(a.HoverSpeed() * a.HoverSpeed());
+    const Vector16d dx = plant.Derivative(0.0, x, u);
+    EXPECT_LT((dx.segment<3>(3) - Eigen::Vector3d(0.3, -0.2, 0.1)).norm(), 1e-12) << mass;
+  }
+}
+
+// GIVEN a tumbling, precessing flight (Omega_r = 80 rad/s, body rates up to 40 rad/s) WHEN
+// integrated with h and h/2 THEN the error against a fine reference (h = 1e-5) falls by 2^4 = 16
+// (fourth order), 14..18 allowing for O(h) corrections to the ratio.
+TEST(AnalyticPlantTest, Rk4IsFourthOrder) {
+  Airframe a = Airframe::Thesis();
+  a.mass = 1.0;
+  AnalyticPlant plant(a);
+  ActuatorCommand u;
+  const Eigen::Vector4d omega(307, 267, 307, 267);
+  u.u = omega.cwiseProduct(omega);
+  auto fly = [&](double h) {
+    PlantState x;
+    x.body.w_B = Eigen::Vector3d(0.4, -0.3, 0.2);
+    x.omega = omega;
+    const int n = static_cast<int>(std::lround(2.0 / h));
+    for (int k = 0; k < n; ++k) plant.StepRK4(k * h, h, u, &x);
+    return x.body;
+  };
+  const State ref = fly(1e-5), s1 = fly(2e-3), s2 = fly(1e-3);
+  const double e1 = (s1.p_W - ref.p_W).norm(), e2 = (s2.p_W - ref.p_W).norm();
+  EXPECT_NEAR(e1 / e2, 16.0, 2.0) << e1 << " " << e2;
+  EXPECT_LT(e2, 1e-6);
 }
 
 }  // namespace
