@@ -127,7 +127,7 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   mjr_defaultContext(&con_);
   // model geoms plus decorations, plus the two paths, the set-point marker and rotor decorations
   const int maxgeom =
-      std::max(1000, m_->ngeom * 2 + 100) + 2 * options.max_path_segments + 8 + 20 * m_->nu;
+      std::max(1000, m_->ngeom * 2 + 100) + 3 * options.max_path_segments + 8 + 20 * m_->nu;
   mjv_makeScene(m_, &scn_, maxgeom);
   mjr_makeContext(m_, &con_, font_scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
@@ -409,12 +409,24 @@ void Renderer::AddRotors(const mjData* d) {
 }
 
 void Renderer::AddPath(const std::vector<Eigen::Vector3d>& path_W,
-                       const std::array<float, 4>& rgba) {
+                       const std::array<float, 4>& rgba, double rail_px, double lift_m) {
   const int npoints = static_cast<int>(path_W.size());
   if (npoints < 1 || options_.max_path_segments == 0) return;
   const bool line = options_.path_style == PathStyle::kLine;
   const int type = line ? mjGEOM_LINE : mjGEOM_CAPSULE;
   const double width = line ? line_width_ : options_.capsule_radius_m;
+  // size of a pixel at unit distance from the camera [m/m]
+  const double px_per_m = scn_.camera[0].frustum_near > 0
+                              ? 2.0 * scn_.camera[0].frustum_top / scn_.camera[0].frustum_near /
+                                    static_cast<double>(height_)
+                              : 0.0;
+  // the camera position of the scene (both eyes are the same without stereo)
+  const Eigen::Vector3d eye(scn_.camera[0].pos[0], scn_.camera[0].pos[1], scn_.camera[0].pos[2]);
+  auto lift = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const Eigen::Vector3d to_eye = eye - p;
+    const double n = to_eye.norm();
+    return n > 2.0 * lift_m && lift_m > 0 ? Eigen::Vector3d(p + to_eye * (lift_m / n)) : p;
+  };
   // a path that stays at one point (a set point) is drawn as a target: a sphere and a drop
   // line to the floor
   bool point = path_W[0].allFinite();
@@ -437,7 +449,7 @@ void Renderer::AddPath(const std::vector<Eigen::Vector3d>& path_W,
     if (p.z() > 0.0) {
       if (mjvGeom* g = NewGeom(type, rgba)) {
         mjv_makeConnector(g, type, width, p.x(), p.y(), 0.0, p.x(), p.y(), p.z());
-        g->emission = line ? 1.0f : 0.3f;
+        g->emission = 0.3f;
       }
     }
     return;
@@ -447,16 +459,31 @@ void Renderer::AddPath(const std::vector<Eigen::Vector3d>& path_W,
   int prev = 0;
   for (int s = 1; s <= nseg; ++s) {
     const int next = static_cast<int>((static_cast<long long>(s) * (npoints - 1)) / nseg);
-    const Eigen::Vector3d& a = path_W[prev];
-    const Eigen::Vector3d& b = path_W[next];
+    const Eigen::Vector3d a = lift(path_W[prev]);
+    const Eigen::Vector3d b = lift(path_W[next]);
     prev = next;
     if (!a.allFinite() || !b.allFinite()) continue;
     // a zero-length connector has no direction: skip it
     if ((b - a).squaredNorm() < 1e-18) continue;
+    if (rail_px > 0 && line) {
+      // two lines beside the segment, rail_px pixels either side across the view direction
+      Eigen::Vector3d n = (b - a).cross(eye - a);
+      if (n.squaredNorm() < 1e-18) continue;  // seen end-on
+      n.normalize();
+      for (double side : {-1.0, 1.0}) {
+        const Eigen::Vector3d oa = a + n * (side * rail_px * px_per_m * (eye - a).norm());
+        const Eigen::Vector3d ob = b + n * (side * rail_px * px_per_m * (eye - b).norm());
+        mjvGeom* g = NewGeom(type, rgba);
+        if (g == nullptr) return;
+        mjv_makeConnector(g, type, width, oa.x(), oa.y(), oa.z(), ob.x(), ob.y(), ob.z());
+        g->emission = 0.3f;
+      }
+      continue;
+    }
     mjvGeom* g = NewGeom(type, rgba);
     if (g == nullptr) return;
     mjv_makeConnector(g, type, width, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-    g->emission = line ? 1.0f : 0.3f;
+    g->emission = 0.3f;
   }
 }
 
@@ -466,8 +493,8 @@ const std::vector<uint8_t>& Renderer::Render(mjData* d, const std::vector<std::s
   MakeCurrent();
   UpdateCamera(d);
   mjv_updateScene(m_, d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
-  AddPath(desired_W_, options_.desired_rgba);
-  AddPath(flown_W_, options_.flown_rgba);
+  AddPath(desired_W_, options_.desired_rgba, 2.5 * height_ / 480.0, 0.0);
+  AddPath(flown_W_, options_.flown_rgba, 1.0, 0.02);
   if (options_.rotor_decor) AddRotors(d);
   if (!shadows_ && track_body_ > 0) {
     // blob shadow: a dark translucent disc on the floor under the vehicle, fainter with height

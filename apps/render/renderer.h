@@ -71,7 +71,10 @@ struct RenderOptions {
   // fit (the first and last points are always kept).
   int max_path_segments = 300;
   PathStyle path_style = PathStyle::kLine;
-  double line_width_px = 0.0;        // kLine width [px]; 0: by image height (2 px per 480 px)
+  // kLine: width [px] of the spin-direction arcs' and paths' lines as passed to MuJoCo; 0: by
+  // image height (2 px per 480 px). (MuJoCo 2.2.2's renderer draws lines at its own fixed
+  // width, so the desired path is drawn as a band of two lines beside the flown trail.)
+  double line_width_px = 0.0;
   double capsule_radius_m = 0.01;    // kCapsule radius [m]
   std::array<float, 4> desired_rgba{{0.10f, 0.45f, 1.00f, 1.0f}};  // desired trajectory: blue
   std::array<float, 4> flown_rgba{{1.00f, 0.35f, 0.10f, 1.0f}};    // flown trail: orange
@@ -132,7 +135,12 @@ class Renderer {
 
  private:
   void MakeCurrent() const;
-  void AddPath(const std::vector<Eigen::Vector3d>& path_W, const std::array<float, 4>& rgba);
+  // `rail_px` > 0 draws the path as two lines that far [px] either side of it (a wide band:
+  // MuJoCo draws every line at one fixed width); `lift_m` moves every point that far towards
+  // the camera so that a path drawn over another (the flown trail over the desired path) wins
+  // the depth test instead of z-fighting with it.
+  void AddPath(const std::vector<Eigen::Vector3d>& path_W, const std::array<float, 4>& rgba,
+               double rail_px, double lift_m);
   void AddRotors(const mjData* d);
   void UpdateCamera(const mjData* d);
   void FrameScene(const mjData* d);  // fixed/top: fit the scene once
