@@ -34,10 +34,13 @@ struct Bench {
   mjData* d = nullptr;
   RunContext ctx;
 
-  Bench(int integrator, ActuationMode mode, bool with_wind) {
+  Bench(int integrator, ActuationMode mode, bool with_wind, bool no_contact = false) {
     quad = QuadModel::Load(std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml");
     quad->SetMode(mode);
     quad->mutable_model()->opt.integrator = integrator;
+    // as apps/runner.cc does when no geom pair can touch: the bare step gets cheaper, so the
+    // plugin's share grows
+    if (no_contact) quad->mutable_model()->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
     if (with_wind) {
       WindConfig cfg;
       cfg.type = "gust";
@@ -82,10 +85,12 @@ struct Bench {
   }
 };
 
-// range(0): integrator (mjINT_EULER / mjINT_RK4); range(1): 0 ideal, 1 bldc; range(2): wind.
+// range(0): integrator (mjINT_EULER / mjINT_RK4); range(1): 0 ideal, 1 bldc; range(2): wind;
+// range(3): contacts and constraints disabled.
 void BM_PluginVsBare(benchmark::State& state) {
   Bench b(static_cast<int>(state.range(0)),
-          state.range(1) ? ActuationMode::kBldc : ActuationMode::kIdeal, state.range(2) != 0);
+          state.range(1) ? ActuationMode::kBldc : ActuationMode::kIdeal, state.range(2) != 0,
+          state.range(3) != 0);
   double bare = 0.0, plugin = 0.0;
   long chunks = 0;
   for (auto _ : state) {
@@ -107,7 +112,8 @@ void BM_PluginVsBare(benchmark::State& state) {
   state.counters["time_ratio"] = plugin / bare;
   state.counters["overhead_pct"] = 100.0 * (plugin / bare - 1.0);
   state.SetLabel(std::string(state.range(0) == mjINT_RK4 ? "RK4" : "Euler") +
-                 (state.range(1) ? " bldc" : " ideal") + (state.range(2) ? " +gust" : ""));
+                 (state.range(1) ? " bldc" : " ideal") + (state.range(2) ? " +gust" : "") +
+                 (state.range(3) ? " nocontact" : ""));
 }
 
 // The callbacks alone, as MuJoCo calls them in one integrator stage (act_dyn, act_gain, act_bias
@@ -141,13 +147,15 @@ BENCHMARK(BM_CallbacksPerStage)
     ->Unit(benchmark::kNanosecond);
 
 BENCHMARK(BM_PluginVsBare)
-    ->ArgNames({"integrator", "bldc", "wind"})
-    ->Args({mjINT_RK4, 0, 0})
-    ->Args({mjINT_RK4, 1, 0})
-    ->Args({mjINT_RK4, 0, 1})
-    ->Args({mjINT_EULER, 0, 0})
-    ->Args({mjINT_EULER, 1, 0})
-    ->Args({mjINT_EULER, 0, 1})
+    ->ArgNames({"integrator", "bldc", "wind", "nocontact"})
+    ->Args({mjINT_RK4, 0, 0, 0})
+    ->Args({mjINT_RK4, 1, 0, 0})
+    ->Args({mjINT_RK4, 0, 1, 0})
+    ->Args({mjINT_RK4, 0, 0, 1})
+    ->Args({mjINT_RK4, 1, 1, 1})
+    ->Args({mjINT_EULER, 0, 0, 0})
+    ->Args({mjINT_EULER, 1, 0, 0})
+    ->Args({mjINT_EULER, 0, 1, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
