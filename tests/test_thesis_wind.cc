@@ -52,7 +52,10 @@ TEST_P(ThesisWindTest, Table54XAndZWithinThreePercent) {
 INSTANTIATE_TEST_SUITE_P(Levels, ThesisWindTest,
                          ::testing::Values(WindCase{"[0.5, 1.5, 3.5]", 0.7737, 0.8445, 1.9434},
                                            WindCase{"[1, 2, 4]", 1.2711, 1.0141, 1.9435},
-                                           WindCase{"[2, 3, 5]", 2.2655, 1.9306, 1.9443}));
+                                           WindCase{"[2, 3, 5]", 2.2655, 1.9306, 1.9443}),
+                         [](const ::testing::TestParamInfo<WindCase>& info) {
+                           return "level" + std::to_string(info.index + 1);
+                         });
 
 TEST(ThesisWindLimit, TwelveKilogramsFlyUnderTheLargestGustThirteenCrash) {
   // Thesis §5.4.3: with the largest gust (|D| <= 2, 3, 5 m/s^2) the BSMC carries up to 12 kg.
