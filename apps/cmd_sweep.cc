@@ -83,7 +83,9 @@ int RunSweepCommand(const SweepCliOptions& o) {
                     std::isnan(r.limit.limit) ? "none" : FormatFixed(r.limit.limit, 1).c_str(),
                     std::isnan(r.limit.first_fail) ? "-"
                                                    : FormatFixed(r.limit.first_fail, 1).c_str(),
-                    ThesisLoadClaim(r.values[1], r.values[0]).c_str());
+                    ThesisLoadClaim(r.probes.empty() ? r.values[1]
+                                                     : r.probes[0].scenario.controller,
+                                    r.values[0]).c_str());
       }
     } else {
       if (show) {

@@ -674,7 +674,8 @@ std::vector<std::string> WriteEnvelopeOutputs(const std::string& dir, const Swee
     const std::string limit = std::isnan(row.limit.limit) ? "none" : G10(row.limit.limit);
     const std::string fail =
         std::isnan(row.limit.first_fail) ? "> " + G10(e.max) : G10(row.limit.first_fail);
-    const std::string thesis = ThesisLoadClaim(ctrl, wind);
+    const std::string law = row.probes.empty() ? ctrl : row.probes[0].scenario.controller;
+    const std::string thesis = ThesisLoadClaim(law, wind);
     csv << CsvField(wind) << "," << CsvField(ctrl) << "," << row.values[2] << "," << row.values[3]
         << "," << (std::isnan(row.limit.limit) ? "" : G10(row.limit.limit)) << ","
         << (std::isnan(row.limit.first_fail) ? "" : G10(row.limit.first_fail)) << ","
