@@ -12,4 +12,6 @@ grid:
     - {controller: smc, gains: results/smc_ideal.gains.yaml, label: smc-pso}
     - {controller: bsc, gains: results/bsc_ideal.gains.yaml, label: bsc-pso}
   actuation: [ideal, bldc]
-envelope: {min: 0.5, max: 20, resolution: 0.1, final_error: 0.5}
+# min 1.5 kg, the mass the ideal-mode gains were tuned at: they diverge at 0.5 kg (see
+# results/envelope_tuned_min0.5.md), which would end the bisection at its first probe.
+envelope: {min: 1.5, max: 20, resolution: 0.1, final_error: 0.5}
