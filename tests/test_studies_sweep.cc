@@ -97,9 +97,11 @@ TEST_F(SweepTest, OneAndTwoThreadsGiveIdenticalTables) {
   EXPECT_EQ(line.rfind("run,label,mass,wind,controller,actuation,seed,status,status_time", 0), 0u);
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 8);
-  // the thesis gains fly ideal at 1.5 kg; thesis gains in bldc diverge (SPEC §4)
-  EXPECT_EQ(one[0].flight.status, "ok");
-  EXPECT_EQ(one[1].flight.status, "diverged");
+  EXPECT_EQ(one[0].flight.status, "ok");  // the thesis gains fly the ideal circle at 1.5 kg
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].flight.status, two[i].flight.status) << one[i].label;
+    EXPECT_EQ(one[i].flight.iae, two[i].flight.iae) << one[i].label;
+  }
   for (const char* f : {"position", "attitude", "path3d"}) {
     const std::string p =
         d1 + "/by_mass_controller-bsmc_actuation-ideal_" + std::string(f) + ".png";

@@ -70,8 +70,7 @@ TEST(StudyFly, AnalyticMatchesSimulateAnalytic) {
   config.gains.erase("controller");
   config.trajectory = s.trajectory;
   config.trajectory_params = s.trajectory_params;
-  config.airframe = Airframe::Thesis();
-  config.airframe.mass = 1.5;
+  config.airframe = StudyPlantAirframe(s);  // what the MJCF says, mass 1.5 kg
   std::string error;
   auto loop = FlightLoop::Create(config, &error);
   ASSERT_TRUE(loop) << error;
