@@ -110,22 +110,6 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
   return quad;
 }
 
-std::unique_ptr<FlightLoop> MakeLoop(const Scenario& s, const QuadModel& quad) {
-  FlightLoopConfig config;
-  config.controller = s.controller;
-  config.gains = s.gains.ToParamMap();
-  config.gains.erase("controller");
-  config.trajectory = s.trajectory;
-  config.trajectory_params = s.trajectory_params;
-  config.airframe = quad.airframe();
-  if (s.controller_mass) config.airframe.mass = *s.controller_mass;
-  config.actuation.mode = s.actuation;
-  std::string error;
-  std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
-  if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
-  return loop;
-}
-
 std::unique_ptr<Disturbance> MakeWind(const Scenario& s) {
   if (s.wind.type == "none") return nullptr;
   std::string error;
@@ -401,7 +385,7 @@ std::vector<double> TimeSeries::Column(const std::string& name) const {
 
 void ValidateScenario(const Scenario& s) {
   std::unique_ptr<QuadModel> quad = MakeModel(s);
-  std::unique_ptr<FlightLoop> loop = MakeLoop(s, *quad);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
   std::unique_ptr<Disturbance> wind = MakeWind(s);
 }
 
@@ -413,7 +397,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   // Bad input throws ScenarioError from here, before anything runs.
   const bool video = !o.video_path.empty() && s.video.enabled;
   std::unique_ptr<QuadModel> quad = MakeModel(s, /*headless=*/!video);
-  std::unique_ptr<FlightLoop> loop = MakeLoop(s, *quad);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
   std::unique_ptr<Disturbance> wind = MakeWind(s);
 
   RunResult r;
@@ -562,6 +546,22 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   }
   if (d != nullptr) mj_deleteData(d);
   return r;
+}
+
+std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& plant) {
+  FlightLoopConfig config;
+  config.controller = s.controller;
+  config.gains = s.gains.ToParamMap();
+  config.gains.erase("controller");
+  config.trajectory = s.trajectory;
+  config.trajectory_params = s.trajectory_params;
+  config.airframe = plant;
+  if (s.controller_mass) config.airframe.mass = *s.controller_mass;
+  config.actuation.mode = s.actuation;
+  std::string error;
+  std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
+  if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
+  return loop;
 }
 
 }  // namespace quadsim

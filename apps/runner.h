@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/scenario.h"
+#include "controller/flight_loop.h"
 
 namespace quadsim {
 
@@ -78,6 +80,12 @@ void ValidateScenario(const Scenario& scenario);
 // gives status "error" with the message (the process is never killed). Flight outcomes
 // (diverged, crashed) are results, not errors.
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options = {});
+
+// The closed loop (controller, trajectory, allocation) of a scenario for a plant with airframe
+// `plant` (the controller is told `controller_mass` when the scenario sets it). RunScenario and
+// the studies' analytic flights both build it here, so both plants see the same control.
+// Throws ScenarioError on bad controller settings.
+std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& scenario, const Airframe& plant);
 
 }  // namespace quadsim
 

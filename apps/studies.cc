@@ -51,23 +51,6 @@ Airframe PlantAirframe(const Scenario& s) {
   }
 }
 
-// The FlightLoop of a scenario, built exactly as the MuJoCo runner builds it (apps/runner.cc).
-std::unique_ptr<FlightLoop> MakeStudyLoop(const Scenario& s, const Airframe& plant) {
-  FlightLoopConfig config;
-  config.controller = s.controller;
-  config.gains = s.gains.ToParamMap();
-  config.gains.erase("controller");
-  config.trajectory = s.trajectory;
-  config.trajectory_params = s.trajectory_params;
-  config.airframe = plant;
-  if (s.controller_mass) config.airframe.mass = *s.controller_mass;
-  config.actuation.mode = s.actuation;
-  std::string error;
-  std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
-  if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
-  return loop;
-}
-
 // Row of the trace from a sample (TraceColumns() order).
 void AppendTraceRow(const FlightSample& s, std::vector<double>* out) {
   const FlightLog& l = s.log;
@@ -104,7 +87,7 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
   Flight f;
   f.duration = s.duration;
   const Airframe plant_af = PlantAirframe(s);
-  std::unique_ptr<FlightLoop> loop = MakeStudyLoop(s, plant_af);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, plant_af);
   std::unique_ptr<Disturbance> wind;
   if (s.wind.type != "none") {
     std::string error;
