@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -96,7 +97,14 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
   const bool contact = ContactPossible(m);
   if (!contact) m->opt.disableflags |= mjDSBL_CONTACT;
   // Likewise the whole constraint stage when nothing can constrain the motion.
-  if (!contact && !OtherConstraintsPossible(m)) m->opt.disableflags |= mjDSBL_CONSTRAINT;
+  if (!contact && !OtherConstraintsPossible(m)) {
+    m->opt.disableflags |= mjDSBL_CONSTRAINT;
+    // The default stack (sized for njmax constraints: 1.3 M numbers, 10 MB, for this model) is
+    // then never used beyond a few nv-sized scratch arrays; zeroing and first-touching it in
+    // mj_makeData was ~10 % of a 20 s flight. A MuJoCo stack overflow would be an mju_error,
+    // i.e. a run with status "error", never a silent change.
+    m->nstack = std::min(m->nstack, 1000 + 100 * (m->nv + m->nu + m->na) * (m->nv + 1));
+  }
   // Headless and nothing can touch: the geoms, cameras and lights are visual only (no contact,
   // no fluid forces: density = viscosity = 0), and nothing reads their poses without a
   // renderer, so this run's private copy hides them from the pipeline (mj_kinematics and
