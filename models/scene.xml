@@ -9,7 +9,7 @@
   </visual>
   <asset>
     <texture name="quadsim_sky" type="skybox" builtin="gradient" rgb1="0.45 0.62 0.85"
-             rgb2="0.05 0.08 0.15" width="512" height="512"/>
+             rgb2="0.05 0.08 0.15" width="128" height="128"/>
     <texture name="quadsim_grid" type="2d" builtin="checker" rgb1="0.25 0.28 0.30"
              rgb2="0.35 0.38 0.40" width="512" height="512" mark="edge" markrgb="0.6 0.6 0.6"/>
     <material name="quadsim_floor" texture="quadsim_grid" texrepeat="40 40" texuniform="false"
