@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "apps/input_error.h"
 #include "controller/trajectories.h"
 
 #ifndef QUADSIM_SOURCE_DIR
@@ -32,37 +33,12 @@ class Context {
 
   [[noreturn]] void Fail(const YAML::Node& node, const YAML::Node& parent,
                          const std::string& key, const std::string& what) const {
-    std::ostringstream os;
-    os << file_;
-    const std::string* set = OverrideFor(key);
-    if (set != nullptr) {
-      os << ": --set " << *set;
-    } else {
-      int line = -1;
-      if (node.IsDefined() && node.Mark().line >= 0) {
-        line = node.Mark().line;
-      } else if (parent.IsDefined() && parent.Mark().line >= 0) {
-        line = parent.Mark().line;
-      }
-      os << ":" << (line >= 0 ? line + 1 : 1);
-    }
-    os << ": key '" << key << "': " << what;
-    throw ScenarioError(os.str());
+    ThrowInputError(file_, overrides_, key, node, parent, what);
   }
 
   const std::string& file() const { return file_; }
 
  private:
-  // The override that set `key` or one of its parents, if any.
-  const std::string* OverrideFor(const std::string& key) const {
-    for (const auto& [path, text] : overrides_) {
-      if (key == path || key.rfind(path + ".", 0) == 0 || path.rfind(key + ".", 0) == 0) {
-        return &text;
-      }
-    }
-    return nullptr;
-  }
-
   std::string file_;
   std::map<std::string, std::string> overrides_;  // dotted key -> "key=value" as typed
 };

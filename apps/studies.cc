@@ -17,6 +17,7 @@
 #include <thread>
 #include <tuple>
 
+#include "apps/input_error.h"
 #include "apps/outputs.h"
 #include "controller/analytic_plant.h"
 #include "controller/flight_loop.h"
@@ -417,28 +418,7 @@ YAML::Node StudyReader::Get(const std::string& k) {
 bool StudyReader::Has(const std::string& k) { return Get(k).IsDefined(); }
 
 void StudyReader::Fail(const std::string& k, const YAML::Node& n, const std::string& what) const {
-  const std::string key = Key(k);
-  std::ostringstream os;
-  os << *file_;
-  const std::string* set = nullptr;
-  for (const auto& [path, text] : *overrides_) {
-    if (key == path || key.rfind(path + ".", 0) == 0 || path.rfind(key + ".", 0) == 0) {
-      set = &text;
-    }
-  }
-  if (set != nullptr) {
-    os << ": --set " << *set;
-  } else {
-    int line = -1;
-    if (n.IsDefined() && n.Mark().line >= 0) {
-      line = n.Mark().line;
-    } else if (node_.IsDefined() && node_.Mark().line >= 0) {
-      line = node_.Mark().line;
-    }
-    os << ":" << (line >= 0 ? line + 1 : 1);
-  }
-  os << ": key '" << key << "': " << what;
-  throw ScenarioError(os.str());
+  ThrowInputError(*file_, *overrides_, Key(k), n, node_, what);
 }
 
 std::string StudyReader::Describe(const YAML::Node& n) {
