@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/scenario.h"
+#include "tests/test_util.h"
 
 namespace quadsim {
 namespace {
@@ -46,27 +47,10 @@ Result Quadsim(const std::string& args) {
 
 std::string Q(const std::string& s) { return "'" + s + "'"; }
 
-class TempDir {
+// A temp folder per test (tests/test_util.h), named after this binary.
+class TempDir : public testing_util::TempDir {
  public:
-  TempDir() {
-    dir_ = fs::temp_directory_path() /
-           ("quadsim_test_cli_" + std::to_string(::getpid()) + "_" + std::to_string(n_++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream((dir_ / name).string()) << text;
-    return (dir_ / name).string();
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  static inline int n_ = 0;
-  fs::path dir_;
+  TempDir() : testing_util::TempDir("quadsim_test_cli") {}
 };
 
 nlohmann::json ReadJson(const std::string& path) {

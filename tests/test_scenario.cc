@@ -13,6 +13,7 @@
 
 #include "apps/runner.h"
 #include "apps/scenario.h"
+#include "tests/test_util.h"
 
 namespace quadsim {
 namespace {
@@ -28,30 +29,10 @@ std::vector<std::string> ShippedScenarios() {
   return out;
 }
 
-// A fresh folder under the system temp dir, removed at the end of the test.
-class TempDir {
+// A temp folder per test (tests/test_util.h), named after this binary.
+class TempDir : public testing_util::TempDir {
  public:
-  TempDir() {
-    dir_ = fs::temp_directory_path() /
-           ("quadsim_test_scenario_" + std::to_string(::getpid()) + "_" + std::to_string(n_++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string path() const { return dir_.string(); }
-
- private:
-  static inline int n_ = 0;
-  fs::path dir_;
+  TempDir() : testing_util::TempDir("quadsim_test_scenario") {}
 };
 
 // The message LoadScenario throws, or "" when it does not throw.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -64,23 +65,15 @@ TEST(StudyFly, AnalyticMatchesSimulateAnalytic) {
   const Flight f = Fly(s, o);
   ASSERT_EQ(f.status, "ok");
 
-  FlightLoopConfig config;
-  config.controller = s.controller;
-  config.gains = s.gains.ToParamMap();
-  config.gains.erase("controller");
-  config.trajectory = s.trajectory;
-  config.trajectory_params = s.trajectory_params;
-  config.airframe = StudyPlantAirframe(s);  // what the MJCF says, mass 1.5 kg
-  std::string error;
-  auto loop = FlightLoop::Create(config, &error);
-  ASSERT_TRUE(loop) << error;
+  const Airframe airframe = StudyPlantAirframe(s);  // what the MJCF says, mass 1.5 kg
+  const std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, airframe);  // as the runner does
   State x0;
   x0.euler = s.initial.euler;
   AnalyticSimOptions ao;
   ao.duration = 5.0;
   ao.record = false;
-  ao.omega0 = Eigen::Vector4d::Constant(config.airframe.HoverSpeed());
-  const AnalyticSimResult ref = SimulateAnalytic(config.airframe, loop.get(), x0, ao);
+  ao.omega0 = Eigen::Vector4d::Constant(airframe.HoverSpeed());
+  const AnalyticSimResult ref = SimulateAnalytic(airframe, loop.get(), x0, ao);
   for (int c = 0; c < 6; ++c) {
     EXPECT_NEAR(f.iae[c], ref.metrics.channel[c].iae, 1e-12 * (1 + ref.metrics.channel[c].iae))
         << "channel " << c;

@@ -1,0 +1,50 @@
+// Small helpers shared by the test binaries (header-only; tests/ is on the include path).
+#ifndef QUADSIM_TESTS_TEST_UTIL_H_
+#define QUADSIM_TESTS_TEST_UTIL_H_
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <system_error>
+
+namespace quadsim::testing_util {
+
+// A fresh folder under the system temp dir, unique per process and instance, removed (with
+// everything in it) when the object goes out of scope.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix = "quadsim_test") {
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix + "_" + std::to_string(::getpid()) + "_" + std::to_string(n_++));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  // Writes `text` to `name` (creating subfolders) and returns its path.
+  std::string Write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = dir_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // The path of `name` inside the folder (not created).
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  // The folder itself.
+  std::string path() const { return dir_.string(); }
+
+ private:
+  static inline int n_ = 0;
+  std::filesystem::path dir_;
+};
+
+}  // namespace quadsim::testing_util
+
+#endif  // QUADSIM_TESTS_TEST_UTIL_H_
