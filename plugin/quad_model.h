@@ -18,10 +18,10 @@
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
 
-#include "controller/airframe.h"
-#include "controller/analytic_plant.h"
-#include "controller/state.h"
-#include "controller/wind.h"
+#include "controller/vehicle/airframe.h"
+#include "controller/vehicle/analytic_plant.h"
+#include "controller/vehicle/state.h"
+#include "controller/wind/wind.h"
 
 namespace quadsim {
 

@@ -1,0 +1,128 @@
+// quadsim compare [--out DIR] [--threads N] [--plant P] [--actuation A] [--mass KG]
+//                 [--heavy-mass KG] [--duration S] [--scenario FILE]
+//                 [--gains-bsmc F] [--gains-smc F] [--gains-bsc F] [--zoom T0,T1] [--quiet]
+//
+// BSMC vs SMC vs BSC on the thesis circle (thesis Table 5-5, Figs. 5.37-5.41).
+// See apps/studies/README.md.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/cli/cli.h"
+#include "apps/io/outputs.h"
+#include "apps/study/study_compare.h"
+#include "controller/sim/metrics.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CompareCliOptions {
+  CompareSpec spec;
+  std::string plant = "mujoco";
+  std::vector<double> zoom;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+};
+
+int RunCompareCommand(CompareCliOptions o) {
+  CompareSpec& spec = o.spec;
+  if (!ParseStudyPlant(o.plant, &spec.plant)) {
+    std::fprintf(stderr, "quadsim compare: key '--plant': '%s' is not one of: mujoco, analytic\n",
+                 o.plant.c_str());
+    return kExitBadInput;
+  }
+  if (!o.zoom.empty()) {
+    if (o.zoom.size() != 2 || !(o.zoom[1] > o.zoom[0])) {
+      std::fprintf(stderr, "quadsim compare: key '--zoom': expected T0,T1 with T1 > T0\n");
+      return kExitBadInput;
+    }
+    spec.zoom_t0 = o.zoom[0];
+    spec.zoom_t1 = o.zoom[1];
+  }
+  std::vector<CompareRun> runs;
+  try {
+    runs = PrepareCompare(spec);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "quadsim: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const std::string dir = o.out.empty() ? (fs::path("out") / "compare").string() : o.out;
+  bool created = false;
+  try {
+    created = PrepareOutputDir(dir);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "quadsim compare: key '--out': %s\n", e.what());
+    return kExitBadInput;
+  }
+  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  const int threads = o.threads > 0 ? o.threads : DefaultThreadCount();
+  if (show) {
+    std::fprintf(stderr, "quadsim compare: %zu flights of %.0f s on the %s plant, %d thread(s)\n",
+                 runs.size(), runs.front().scenario.duration, ToString(spec.plant), threads);
+  }
+  std::vector<std::string> files;
+  try {
+    RunCompare(&runs, spec, threads);
+    files = WriteCompareOutputs(dir, spec, runs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    std::error_code ec;
+    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    return kExitInternal;
+  }
+  std::printf("\n  %-14s %6s %-9s", "controller", "mass", "status");
+  for (int c = 0; c < kNumChannels; ++c) std::printf(" %8s", ChannelName(c));
+  std::printf(" %9s %9s %9s %9s %9s %8s\n", "IAE sum", "chat T", "chat tphi", "chat tth",
+              "chat tpsi", "peak w");
+  for (const auto& r : runs) {
+    const Flight& f = r.flight;
+    std::printf("  %-14s %6.1f %-9s", r.name.c_str(), r.mass, f.status.c_str());
+    for (int c = 0; c < kNumChannels; ++c) std::printf(" %8.4f", f.iae[c]);
+    std::printf(" %9.4f %9.1f %9.3f %9.3f %9.3f %8.1f\n", f.iae_total(), f.chattering[0],
+                f.chattering[1], f.chattering[2], f.chattering[3], f.peak_rotor_speed);
+  }
+  std::printf("\n  outputs:\n");
+  for (const auto& f : files) std::printf("    %s\n", f.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddCompareCommand(CLI::App& app, int* exit_code) {
+  auto* cmd = app.add_subcommand(
+      "compare", "BSMC vs SMC vs BSC on the thesis circle (thesis Table 5-5, Figs. 5.37-5.41)");
+  auto opts = std::make_shared<CompareCliOptions>();
+  cmd->add_option("--out", opts->out, "output folder (default out/compare)");
+  cmd->add_option("--threads", opts->threads, "parallel flights (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--plant", opts->plant, "mujoco (default) | analytic");
+  cmd->add_option("--actuation", opts->spec.actuation, "ideal | bldc (default: the scenario's)")
+      ->check(CLI::IsMember({"ideal", "bldc"}));
+  cmd->add_option("--mass", opts->spec.mass, "kg (default 1.5)")->check(CLI::PositiveNumber);
+  cmd->add_option("--heavy-mass", opts->spec.heavy_mass,
+                  "kg, SMC's second flight (Fig. 5.40; default 12, 0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--duration", opts->spec.duration, "s (default: the scenario's, 50)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--scenario", opts->spec.scenario,
+                  "base scenario (default apps/scenarios/circle.yaml)");
+  cmd->add_option("--gains-bsmc", opts->spec.gains_bsmc, "gains file (default apps/gains/thesis.yaml)");
+  cmd->add_option("--gains-smc", opts->spec.gains_smc, "gains file (default apps/gains/smc.yaml)");
+  cmd->add_option("--gains-bsc", opts->spec.gains_bsc, "gains file (default apps/gains/bsc.yaml)");
+  cmd->add_option("--zoom", opts->zoom, "window of the zoomed control figures, s (default 10,10.1)")
+      ->delimiter(',');
+  cmd->add_flag("!--no-hold", opts->spec.hold,
+                "skip the zero-order-hold (digital controller) flights on the analytic plant");
+  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->callback([opts, exit_code] { *exit_code = RunCompareCommand(*opts); });
+}
+
+}  // namespace quadsim

@@ -1,0 +1,190 @@
+// quadsim run SCENARIO.yaml [--out DIR] [--no-video] [--set key=value ...] [--quiet]
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/cli/cli.h"
+#include "apps/io/outputs.h"
+#include "apps/run/runner.h"
+#include "apps/io/scenario.h"
+#include "controller/sim/metrics.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunCliOptions {
+  std::string scenario;
+  std::string out;
+  bool no_video = false;
+  bool quiet = false;
+  std::vector<std::string> sets;
+};
+
+void PrintProgress(const Progress& p) {
+  const double frac = p.duration > 0 ? p.t / p.duration : 1.0;
+  const double eta = frac > 1e-6 ? p.wall * (1.0 - frac) / frac : 0.0;
+  if (p.frames_total > 0) {
+    std::fprintf(stderr, "\r  sim %7.2f / %.2f s  %3.0f%%  frames %d/%d  ETA %5.1f s   ", p.t,
+                 p.duration, 100 * frac, p.frames, p.frames_total, eta);
+  } else {
+    std::fprintf(stderr, "\r  sim %7.2f / %.2f s  %3.0f%%  ETA %5.1f s   ", p.t, p.duration,
+                 100 * frac, eta);
+  }
+  std::fflush(stderr);
+}
+
+// The end-of-run table on stderr (terminal only): status, IAE, rise/settling, rotors, outputs.
+void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::string>& files) {
+  std::fprintf(stderr, "\n%s: %s", s.name.c_str(), r.status.c_str());
+  if (r.status_time >= 0) {
+    std::fprintf(stderr, " at t = %.3f s (%s)", r.status_time,
+                r.metrics.value("status_reason", std::string()).c_str());
+  }
+  std::fprintf(stderr, "\n\n  %-10s", "");
+  for (int c = 0; c < kNumChannels; ++c) std::fprintf(stderr, "%10s", ChannelName(c));
+  std::fprintf(stderr, "\n  %-10s", "IAE");
+  for (int c = 0; c < kNumChannels; ++c) std::fprintf(stderr, "%10.4f", r.iae[c]);
+  const auto& rise = r.metrics["rise_time"];
+  const auto& settle = r.metrics["settling_time"];
+  if (!rise.empty()) {
+    std::fprintf(stderr, "\n  %-10s", "rise [s]");
+    for (int c = 0; c < kNumChannels; ++c) {
+      const std::string ch = ChannelName(c);
+      if (rise.contains(ch)) {
+        std::fprintf(stderr, "%10.4f", rise[ch].get<double>());
+      } else {
+        std::fprintf(stderr, "%10s", "-");
+      }
+    }
+  }
+  if (!settle.empty()) {
+    std::fprintf(stderr, "\n  %-10s", "settle [s]");
+    for (int c = 0; c < kNumChannels; ++c) {
+      const std::string ch = ChannelName(c);
+      if (settle.contains(ch)) {
+        std::fprintf(stderr, "%10.4f", settle[ch].get<double>());
+      } else {
+        std::fprintf(stderr, "%10s", "-");
+      }
+    }
+  }
+  std::fprintf(stderr, "\n\n  peak rotor speed  %.1f rad/s (limit %.1f)\n", r.peak_rotor_speed,
+              r.metrics["rotor"].value("omega_max", 0.0));
+  std::fprintf(stderr, "  simulated %.2f s in %.2f s wall (%.*fx real time; set-up %.2f s)\n",
+               r.t_end, r.wall_time - r.setup_time, r.real_time_factor < 10 ? 2 : 0,
+               r.real_time_factor, r.setup_time);
+  std::fprintf(stderr, "\n  outputs:\n");
+  for (const auto& f : files) std::fprintf(stderr, "    %s\n", f.c_str());
+}
+
+int RunCommand(const RunCliOptions& o) {
+  // 1. Everything the run needs is checked before any output exists.
+  Scenario s;
+  try {
+    s = LoadScenario(o.scenario, o.sets);
+    ValidateScenario(s);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "quadsim: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const std::string dir = o.out.empty() ? (fs::path("out") / s.name).string() : o.out;
+  bool created = false;
+  try {
+    created = PrepareOutputDir(dir);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", o.scenario.c_str(), e.what());
+    return kExitBadInput;
+  }
+  auto cleanup = [&] {
+    std::error_code ec;
+    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+  };
+
+  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  const bool video = !o.no_video && s.video.enabled;
+  RunOptions ro;
+  if (video) {
+    ro.video_path = (fs::path(dir) / "video.mp4").string();
+    ro.last_frame_path = (fs::path(dir) / "last_frame.png").string();
+  }
+  if (show) {
+    std::fprintf(stderr, "quadsim: %s (%s, %s, %.1f s)\n", s.name.c_str(), s.controller.c_str(),
+                 ToString(s.actuation), s.duration);
+    ro.progress = PrintProgress;
+  }
+  RunResult r;
+  try {
+    r = RunScenario(s, ro);
+  } catch (const ScenarioError& e) {
+    cleanup();
+    std::fprintf(stderr, "%squadsim: %s\n", show ? "\n" : "", e.what());
+    return kExitBadInput;
+  }
+  if (show) std::fprintf(stderr, "\n");
+  if (r.status == "error") {
+    cleanup();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", r.error.c_str());
+    return kExitInternal;
+  }
+
+  std::vector<std::string> files;
+  if (show) std::fprintf(stderr, "quadsim: writing outputs to %s\n", dir.c_str());
+  try {
+    if (video && r.frames > 0) {
+      files.push_back(ro.video_path);
+      files.push_back(ro.last_frame_path);
+    }
+    const std::string csv = (fs::path(dir) / "timeseries.csv").string();
+    WriteTimeSeriesCsv(csv, r.timeseries);
+    files.push_back(csv);
+    const std::string json = (fs::path(dir) / "metrics.json").string();
+    WriteJson(json, r.metrics);
+    files.push_back(json);
+    if (s.figures) {
+      std::string note;
+      if (r.status != "ok") {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s at t = %.3f s", r.status.c_str(), r.status_time);
+        note = buf;
+      }
+      for (const auto& f : WriteFigures(dir, r.timeseries, s, note)) files.push_back(f);
+    }
+  } catch (const std::exception& e) {
+    // No half-written output: drop what this run wrote (the folder too if it made it).
+    std::error_code ec;
+    for (const auto& f : files) fs::remove(f, ec);
+    cleanup();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  if (show) PrintSummary(s, r, files);
+  return kExitOk;
+}
+
+}  // namespace
+
+bool StderrIsTerminal() { return isatty(STDERR_FILENO) != 0; }
+
+void AddRunCommand(CLI::App& app, int* exit_code) {
+  auto opts = std::make_shared<RunCliOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Fly one scenario and write CSV, JSON, figures, video");
+  cmd->add_option("scenario", opts->scenario, "scenario YAML file (apps/scenarios/*.yaml)")
+      ->required();
+  cmd->add_option("--out", opts->out, "output folder (default out/<scenario name>)");
+  cmd->add_flag("--no-video", opts->no_video, "skip video.mp4 and last_frame.png");
+  cmd->add_option("--set", opts->sets,
+                  "override a scenario key, e.g. --set mass=10 --set wind.amplitude=[1,2,3]")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_flag("--quiet,-q", opts->quiet, "no progress or summary");
+  cmd->callback([opts, exit_code] { *exit_code = RunCommand(*opts); });
+}
+
+}  // namespace quadsim

@@ -1,0 +1,97 @@
+// Scenario files: the YAML a user writes to describe one flight (apps/scenarios/README.md lists
+// every key with its unit, default and an example).
+//
+// LoadScenario parses a file, applies `--set key=value` overrides, checks every key (unknown keys,
+// wrong types, out-of-range values, missing files) and resolves relative paths against the
+// scenario's own folder. Errors throw ScenarioError with a message of the form
+//   FILE:LINE: key 'wind.amplitude': expected a list of 3 numbers
+// so that the command line can print it and exit with status 2.
+#ifndef QUADSIM_APPS_SCENARIO_H_
+#define QUADSIM_APPS_SCENARIO_H_
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "controller/vehicle/airframe.h"
+#include "controller/control/gains.h"
+#include "controller/wind/wind.h"
+
+namespace quadsim {
+
+// Bad user input (scenario file, override, referenced file). what() is the full message.
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Video options (the render engineer's VideoWriter/Renderer consume them).
+struct VideoSpec {
+  bool enabled = true;
+  int width = 640;             // px
+  int height = 480;            // px
+  int fps = 30;                // frames per second of simulated time
+  std::string camera = "chase";  // chase | fixed | top
+  int crf = 23;                // H.264 constant rate factor, 0 (lossless) .. 51 (worst)
+};
+
+// Initial state: at rest at `position` with ZYX Euler angles `euler`.
+struct InitialSpec {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();       // m
+  Eigen::Vector3d euler = Eigen::Vector3d(0.0, 0.0, 0.5);   // rad, phi, theta, psi (ψ0 = 0.5)
+  std::optional<Eigen::Vector4d> rotor_speeds;              // rad/s; default: hover speed
+};
+
+struct Scenario {
+  std::string file;        // the scenario file as given ("" for scenarios built in code)
+  std::string dir;         // its folder, for relative paths ("." when built in code)
+  std::string name;        // `name`, default the file's stem
+  std::string description;
+
+  std::string model;        // absolute or cwd-relative path of the MJCF
+  std::optional<double> mass;             // kg, overrides the airframe body mass
+  std::optional<double> controller_mass;  // kg, mass the controller believes (default: true)
+  std::string controller = "bsmc";        // bsmc | smc | bsc
+  std::string gains_file;                 // gains file used ("" = the law's built-in defaults)
+  // The resolved gains: the law's defaults (thesis Table 5-2 for bsmc), then the gains file,
+  // then `switching`, then `gains_override`. Studies may edit them before RunScenario.
+  Gains gains = Gains::BsmcThesis();
+  std::string trajectory = "setpoint";    // setpoint | circle | eight | helix | waypoints
+  // Parameters for MakeTrajectory (controller/trajectory/trajectories.h), as text; unset keep the
+  // thesis's defaults.
+  std::map<std::string, std::string> trajectory_params;
+  WindConfig wind;
+  ActuationMode actuation = ActuationMode::kIdeal;
+  double duration = 20.0;         // s
+  double dt = 1e-3;               // s
+  std::string integrator = "rk4";  // rk4 | euler
+  InitialSpec initial;
+  VideoSpec video;
+  bool figures = true;
+  double log_rate = 1000.0;      // Hz, rows of timeseries.csv (every step when >= 1/dt)
+  unsigned long long seed = 1;   // seeds every random element (Dryden wind unless wind.seed)
+
+  // The effective scenario (file plus overrides) as YAML text, echoed into metrics.json.
+  std::string resolved_yaml;
+};
+
+// The shipped default model (models/quadrotor.xml in the source tree).
+std::string DefaultModelPath();
+// The shipped default gains (apps/gains/thesis.yaml in the source tree).
+std::string DefaultGainsPath();
+// The folder of the shipped scenarios (apps/scenarios).
+std::string ScenarioDir();
+
+// Parses `path` and applies `overrides` ("key=value", key dotted like "video.fps", value a YAML
+// scalar, list or map). Throws ScenarioError on bad input.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// Same, from YAML text; relative paths resolve against `dir`, messages name `file`.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
+                       const std::string& dir, const std::vector<std::string>& overrides = {});
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_SCENARIO_H_

@@ -1,0 +1,575 @@
+#include "apps/run/runner.h"
+
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "apps/render/renderer.h"
+#include "apps/render/video.h"
+#include "controller/control/flight_loop.h"
+#include "controller/sim/metrics.h"
+#include "plugin/quad_model.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Loaded models by path (and modification time), cloned per run: loading MJCF is the slow part
+// and mj_loadXML is not documented as thread-safe, so it runs under a lock.
+std::shared_ptr<const QuadModel> LoadModelCached(const std::string& path) {
+  static std::mutex mu;
+  static std::map<std::string, std::pair<fs::file_time_type, std::shared_ptr<const QuadModel>>>
+      cache;
+  std::error_code ec;
+  const auto mtime = fs::last_write_time(path, ec);
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(path);
+  if (it != cache.end() && !ec && it->second.first == mtime) return it->second.second;
+  std::shared_ptr<const QuadModel> quad(QuadModel::Load(path).release());
+  cache[path] = {mtime, quad};
+  return quad;
+}
+
+// True when some pair of geoms may collide: an explicit <pair>, or two geoms on bodies that can
+// move relative to each other whose contype/conaffinity bits match (MuJoCo's own filter; the
+// shipped quadrotors' geoms are visual only, so only the floor is collidable and nothing can).
+bool ContactPossible(const mjModel* m) {
+  if (m->npair > 0) return true;
+  for (int a = 0; a < m->ngeom; ++a) {
+    for (int b = a + 1; b < m->ngeom; ++b) {
+      const int wa = m->body_weldid[m->geom_bodyid[a]];
+      const int wb = m->body_weldid[m->geom_bodyid[b]];
+      if (wa == wb) continue;  // same rigid body, or both static
+      if ((m->geom_contype[a] & m->geom_conaffinity[b]) ||
+          (m->geom_contype[b] & m->geom_conaffinity[a])) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// True when the constraint solver can have work besides contacts: equality constraints,
+// joint or tendon limits, friction loss (none in the shipped models: one free joint).
+bool OtherConstraintsPossible(const mjModel* m) {
+  if (m->neq > 0) return true;
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_limited[j]) return true;
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    if (m->dof_frictionloss[i] > 0) return true;
+  }
+  for (int t = 0; t < m->ntendon; ++t) {
+    if (m->tendon_limited[t] || m->tendon_frictionloss[t] > 0) return true;
+  }
+  return false;
+}
+
+// The per-run model: a clone of the file's model with the scenario's mass, mode and integrator.
+// `headless` (no video): see the end.
+std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
+  InstallCallbacks();
+  std::unique_ptr<QuadModel> quad;
+  try {
+    quad = LoadModelCached(s.model)->Clone();
+    if (s.mass) quad->SetMass(*s.mass);
+    quad->SetMode(s.actuation);
+  } catch (const ModelError& e) {
+    throw ScenarioError(s.file + ": key 'model': " + e.what());
+  }
+  mjModel* m = quad->mutable_model();
+  m->opt.timestep = s.dt;
+  m->opt.integrator = s.integrator == "euler" ? mjINT_EULER : mjINT_RK4;
+  // Speed, exactly: when no two geoms can ever touch, MuJoCo's collision pass (a quarter of a
+  // step's cost: broadphase with an eigen-decomposition per stage) can only find nothing.
+  const bool contact = ContactPossible(m);
+  if (!contact) m->opt.disableflags |= mjDSBL_CONTACT;
+  // Likewise the whole constraint stage when nothing can constrain the motion.
+  if (!contact && !OtherConstraintsPossible(m)) {
+    m->opt.disableflags |= mjDSBL_CONSTRAINT;
+    // The default stack (sized for njmax constraints: 1.3 M numbers, 10 MB, for this model) is
+    // then never used beyond a few nv-sized scratch arrays; zeroing and first-touching it in
+    // mj_makeData was ~10 % of a 20 s flight. A MuJoCo stack overflow would be an mju_error,
+    // i.e. a run with status "error", never a silent change.
+    m->nstack = std::min(m->nstack, 1000 + 100 * (m->nv + m->nu + m->na) * (m->nv + 1));
+  }
+  // Headless and nothing can touch: the geoms, cameras and lights are visual only (no contact,
+  // no fluid forces: density = viscosity = 0), and nothing reads their poses without a
+  // renderer, so this run's private copy hides them from the pipeline (mj_kinematics and
+  // mj_camlight then skip them; the per-run copy is never rendered, saved or cloned). Exact:
+  // the flight is bit-identical; it saves about a sixth of a step.
+  if (headless && !contact && m->opt.density == 0 && m->opt.viscosity == 0) {
+    m->ngeom = 0;
+    m->ncam = 0;
+    m->nlight = 0;
+  }
+  return quad;
+}
+
+std::unique_ptr<Disturbance> MakeWind(const Scenario& s) {
+  if (s.wind.type == "none") return nullptr;
+  std::string error;
+  std::unique_ptr<Disturbance> wind = s.wind.Make(&error);
+  if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
+  return wind;
+}
+
+// Runs the flight loop inside mjcb_control, at every integrator stage.
+class LoopHook : public ControlHook {
+ public:
+  LoopHook(const QuadModel* quad, const FlightLoop* loop) : quad_(quad), loop_(loop) {}
+
+  void Control(const mjModel*, mjData* d) override {
+    const State x = ReadState(*quad_, d);
+    const Eigen::Vector4d omega = ReadRotorSpeeds(*quad_, d);
+    const ActuatorCommand cmd = loop_->Compute(d->time, x, omega, capture_ ? &log_ : nullptr);
+    capture_ = false;
+    WriteCommand(*quad_, cmd, d);
+  }
+
+  // The next Control call (the first stage of the next mj_step) fills log().
+  void CaptureNext() { capture_ = true; }
+  bool captured() const { return !capture_; }
+  const FlightLog& log() const { return log_; }
+
+ private:
+  const QuadModel* quad_;
+  const FlightLoop* loop_;
+  bool capture_ = false;
+  FlightLog log_;
+};
+
+// The time series is written once, front to back; on first touch every 4 KiB page is a fault,
+// which on a virtual machine cost ~50 us each here (0.1 s for a 20 s flight at 1 kHz, as much as
+// a third of the flight). Transparent huge pages (when the kernel offers them on request) make
+// that a few hundred faults. Only a hint: without THP nothing changes.
+void AdviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t b = (a + kHuge - 1) & ~(kHuge - 1), e = (a + bytes) & ~(kHuge - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+const std::vector<std::string>& Columns() {
+  static const std::vector<std::string> kColumns = {
+      "t", "x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r",
+      "x_des", "y_des", "z_des", "phi_des", "theta_des", "psi_des", "vx_des", "vy_des", "vz_des",
+      "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4",
+      "w1_des", "w2_des", "w3_des", "w4_des", "u1", "u2", "u3", "u4",
+      "dx", "dy", "dz", "delta_x", "delta_y", "delta_z", "delta_phi", "delta_theta", "delta_psi",
+      "valid"};
+  return kColumns;
+}
+
+void AppendRow(const FlightSample& s, const Eigen::Vector3d& wind, std::vector<double>* out) {
+  const FlightLog& l = s.log;
+  const double row[] = {
+      s.t, s.x.p_W.x(), s.x.p_W.y(), s.x.p_W.z(), s.x.euler.x(), s.x.euler.y(), s.x.euler.z(),
+      s.x.v_W.x(), s.x.v_W.y(), s.x.v_W.z(), s.x.w_B.x(), s.x.w_B.y(), s.x.w_B.z(),
+      l.ref.p.x(), l.ref.p.y(), l.ref.p.z(), l.euler_des.x(), l.euler_des.y(), l.euler_des.z(),
+      l.ref.v.x(), l.ref.v.y(), l.ref.v.z(),
+      l.thrust, l.torque.x(), l.torque.y(), l.torque.z(),
+      s.omega[0], s.omega[1], s.omega[2], s.omega[3],
+      l.omega_des[0], l.omega_des[1], l.omega_des[2], l.omega_des[3],
+      l.u[0], l.u[1], l.u[2], l.u[3],
+      wind.x(), wind.y(), wind.z(),
+      l.sliding.x(), l.sliding.y(), l.sliding.z(),
+      l.sliding_att.x(), l.sliding_att.y(), l.sliding_att.z(),
+      l.valid ? 1.0 : 0.0};
+  static_assert(sizeof(row) / sizeof(row[0]) == 48, "row must match Columns()");
+  out->insert(out->end(), std::begin(row), std::end(row));
+}
+
+// YAML (the resolved scenario) as JSON: numbers and booleans typed, the rest strings.
+nlohmann::json YamlToJson(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (auto it = n.begin(); it != n.end(); ++it) j[it->first.Scalar()] = YamlToJson(it->second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& e : n) j.push_back(YamlToJson(e));
+    return j;
+  }
+  if (n.IsScalar()) {
+    long long i = 0;
+    double d = 0;
+    bool b = false;
+    if (n.Tag() != "!") {  // quoted scalars stay strings
+      if (YAML::convert<long long>::decode(n, i)) return i;
+      if (YAML::convert<double>::decode(n, d) && std::isfinite(d)) return d;
+      if (YAML::convert<bool>::decode(n, b)) return b;
+    }
+    return n.Scalar();
+  }
+  return nullptr;
+}
+
+// NaN (not applicable) becomes absent; the rest is a number.
+void PutIfFinite(nlohmann::json* obj, const std::string& key, double v) {
+  if (std::isfinite(v)) (*obj)[key] = v;
+}
+
+nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const RunResult& r,
+                           const Airframe& plant, const Airframe& believed) {
+  nlohmann::json j;
+  j["status"] = r.status;
+  if (r.status_time >= 0) {
+    j["status_time"] = r.status_time;
+  } else {
+    j["status_time"] = nullptr;
+  }
+  j["status_reason"] = mr.status_reason;
+  j["t_end"] = r.t_end;
+  const char* kSet[] = {"iae", "ise", "itae", "itse"};
+  for (const char* set : kSet) j[set] = nlohmann::json::object();
+  j["rise_time"] = nlohmann::json::object();
+  j["settling_time"] = nlohmann::json::object();
+  j["overshoot"] = nlohmann::json::object();
+  j["overshoot_pct"] = nlohmann::json::object();
+  for (int c = 0; c < kNumChannels; ++c) {
+    const std::string ch = ChannelName(c);
+    const ChannelMetrics& m = mr.channel[c];
+    j["iae"][ch] = m.iae;
+    j["ise"][ch] = m.ise;
+    j["itae"][ch] = m.itae;
+    j["itse"][ch] = m.itse;
+    PutIfFinite(&j["rise_time"], ch, m.rise_time);
+    PutIfFinite(&j["settling_time"], ch, m.settling_time);
+    PutIfFinite(&j["overshoot"], ch, m.overshoot);
+    PutIfFinite(&j["overshoot_pct"], ch, m.overshoot_pct);
+  }
+  j["chattering"] = {{"T", mr.chattering[0]},
+                     {"tau_phi", mr.chattering[1]},
+                     {"tau_theta", mr.chattering[2]},
+                     {"tau_psi", mr.chattering[3]}};
+  j["rotor"] = {
+      {"peak_speed", r.peak_rotor_speed},
+      {"peak_speed_per_rotor",
+       {mr.peak_omega[0], mr.peak_omega[1], mr.peak_omega[2], mr.peak_omega[3]}},
+      {"time_saturated",
+       {mr.time_saturated[0], mr.time_saturated[1], mr.time_saturated[2], mr.time_saturated[3]}},
+      {"omega_max", plant.omega_max}};
+  j["mass"] = plant.mass;
+  j["controller_mass"] = believed.mass;
+  j["controller"] = s.controller;
+  j["actuation"] = ToString(s.actuation);
+  j["trajectory"] = s.trajectory;
+  j["wall_time"] = r.wall_time;
+  j["real_time_factor"] = r.real_time_factor;
+  j["setup_time"] = r.setup_time;
+  j["frames"] = r.frames;
+  nlohmann::json echo;
+  try {
+    echo = YamlToJson(YAML::Load(s.resolved_yaml));
+  } catch (const YAML::Exception&) {
+    echo = s.resolved_yaml;
+  }
+  j["scenario"] = {{"name", s.name},
+                   {"file", s.file},
+                   {"model", s.model},
+                   {"gains_file", s.gains_file},
+                   {"gains", s.gains.ToParamMap()},
+                   {"duration", s.duration},
+                   {"dt", s.dt},
+                   {"integrator", s.integrator},
+                   {"seed", s.seed},
+                   {"yaml", echo}};
+  return j;
+}
+
+// Video recording: one Renderer and VideoWriter, a frame every 1/fps of simulated time.
+class Recorder {
+ public:
+  Recorder(const Scenario& s, const QuadModel& quad, const FlightLoop& loop,
+           const Disturbance* wind, const RunOptions& o)
+      : s_(s), path_(o.video_path), last_frame_path_(o.last_frame_path), wind_(wind) {
+    total_ = static_cast<int>(std::floor(s.duration * s.video.fps + 1e-9));
+    renderer_ = std::make_unique<Renderer>(quad.model(), s.video.width, s.video.height);
+    CameraSpec cam;
+    cam.name = s.video.camera;
+    renderer_->SetCamera(cam);
+    std::vector<Eigen::Vector3d> desired;
+    const int n = 600;
+    for (int i = 0; i <= n; ++i) desired.push_back(loop.trajectory().At(s.duration * i / n).p);
+    desired_ = desired;
+    VideoOptions vo;
+    vo.fps = s.video.fps;
+    vo.crf = s.video.crf;
+    writer_ = std::make_unique<VideoWriter>(path_, s.video.width, s.video.height, vo);
+  }
+
+  // Renders a frame when simulated time t has reached the next frame time.
+  void MaybeFrame(double t, mjData* d, const FlightSample& sample) {
+    if (frames_ >= total_) return;
+    if (t + 1e-9 < static_cast<double>(frames_) / s_.video.fps) return;
+    flown_.push_back(sample.x.p_W);
+    renderer_->SetPaths(desired_, flown_);
+    std::vector<std::string> left, right;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "time\t%.2f s", t);
+    left.push_back(buf);
+    std::snprintf(buf, sizeof buf, "mass\t%.2f kg", mass_);
+    left.push_back(buf);
+    left.push_back("controller\t" + s_.controller + " (" + ToString(s_.actuation) + ")");
+    if (wind_) {
+      const Eigen::Vector3d a = wind_->Accel_W(t, sample.x.p_W);
+      std::snprintf(buf, sizeof buf, "wind\t%.2f %.2f %.2f m/s2", a.x(), a.y(), a.z());
+      left.push_back(buf);
+    } else {
+      left.push_back("wind\tnone");
+    }
+    std::snprintf(buf, sizeof buf, "|e_p|\t%.3f m", (sample.x.p_W - sample.log.ref.p).norm());
+    left.push_back(buf);
+    for (int i = 0; i < 4; ++i) {
+      std::snprintf(buf, sizeof buf, "w%d\t%.0f rad/s", i + 1, sample.omega[i]);
+      right.push_back(buf);
+    }
+    writer_->WriteFrame(renderer_->Render(d, left, right));
+    ++frames_;
+  }
+
+  // Closes the file and writes the last frame. A flight that stopped early (diverged, crashed)
+  // gives a shorter video: it ends where the flight ended.
+  void Finish() {
+    std::string error;
+    if (!writer_->Close(&error)) throw std::runtime_error("video: " + error);
+    if (!last_frame_path_.empty() && frames_ > 0 &&
+        !renderer_->WritePng(last_frame_path_, &error)) {
+      throw std::runtime_error("last frame: " + error);
+    }
+  }
+
+  void set_mass(double m) { mass_ = m; }
+  int frames() const { return frames_; }
+  int total() const { return total_; }
+
+ private:
+  const Scenario& s_;
+  std::string path_, last_frame_path_;
+  const Disturbance* wind_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<VideoWriter> writer_;
+  std::vector<Eigen::Vector3d> desired_, flown_;
+  int frames_ = 0, total_ = 0;
+  double mass_ = 0.0;
+};
+
+}  // namespace
+
+int TimeSeries::Index(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<double> TimeSeries::Column(const std::string& name) const {
+  std::vector<double> out;
+  const int c = Index(name);
+  if (c < 0) return out;
+  out.reserve(rows());
+  for (std::size_t r = 0; r < rows(); ++r) out.push_back(At(r, c));
+  return out;
+}
+
+void ValidateScenario(const Scenario& s) {
+  std::unique_ptr<QuadModel> quad = MakeModel(s);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
+  std::unique_ptr<Disturbance> wind = MakeWind(s);
+}
+
+RunResult RunScenario(const Scenario& s, const RunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  // Bad input throws ScenarioError from here, before anything runs.
+  const bool video = !o.video_path.empty() && s.video.enabled;
+  std::unique_ptr<QuadModel> quad = MakeModel(s, /*headless=*/!video);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
+  std::unique_ptr<Disturbance> wind = MakeWind(s);
+
+  RunResult r;
+  r.timeseries.columns = Columns();
+  mjData* d = nullptr;
+  try {
+    const mjModel* m = quad->model();
+    d = mj_makeData(m);
+    if (d == nullptr) throw std::runtime_error("mj_makeData failed");
+    LoopHook hook(quad.get(), loop.get());
+    RunContext ctx;
+    ctx.quad = quad.get();
+    ctx.disturbance = wind.get();
+    ctx.hook = &hook;
+    AttachContext(d, &ctx);
+
+    State x0;
+    x0.p_W = s.initial.position;
+    x0.euler = s.initial.euler;
+    const Eigen::Vector4d omega0 =
+        s.initial.rotor_speeds ? *s.initial.rotor_speeds
+                               : Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
+    SetInitialState(*quad, x0, omega0, d);
+    loop->Reset();
+
+    MetricsConfig mc;
+    mc.omega_max = quad->airframe().omega_max;
+    MetricsAccumulator metrics(mc);
+
+    std::unique_ptr<Recorder> recorder;
+    if (video) {
+      recorder = std::make_unique<Recorder>(s, *quad, *loop, wind.get(), o);
+      recorder->set_mass(quad->airframe().mass);
+    }
+
+    const long long n_steps = std::llround(s.duration / s.dt);
+    // Rows every log_stride steps (log.rate), plus the last one; metrics use every step.
+    const long long log_stride =
+        std::max<long long>(1, std::llround(1.0 / (s.log_rate * s.dt)));
+    const bool ideal = quad->airframe().mode == ActuationMode::kIdeal;
+    if (o.keep_timeseries) {
+      r.timeseries.data.reserve((n_steps / log_stride + 2) * Columns().size());
+      AdviseHugePages(r.timeseries.data.data(), r.timeseries.data.capacity() * sizeof(double));
+    }
+    // Outcomes only the plant side sees: a MuJoCo instability warning (diverged), or the
+    // airframe sinking through the floor without ever lifting off (crashed: it cannot carry
+    // its weight; the shipped airframes' geoms do not collide, so the floor does not stop it,
+    // and the metrics' "Z < 0 after lift-off" never fires).
+    std::string plant_reason;
+    FlightStatus plant_status = FlightStatus::kOk;
+    double plant_time = -1.0;
+    constexpr double kBelowGround = 0.05;  // m, = the metrics' lift-off height
+    const int warn0 = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
+                      d->warning[mjWARN_BADQVEL].number;
+    const long long progress_every = std::max<long long>(1, n_steps / 100);
+
+    r.setup_time = wall();  // model clone, mjData, controller, recorder: before the first step
+    for (long long k = 0; k <= n_steps; ++k) {
+      const double t = static_cast<double>(k) * s.dt;
+      d->time = t;  // no drift from repeated addition
+      FlightSample sample;
+      sample.t = t;
+      sample.x = ReadState(*quad, d);
+      sample.omega = ReadRotorSpeeds(*quad, d);
+      if (k < n_steps) {
+        loop->CommitStep(t, sample.x, sample.omega);
+        hook.CaptureNext();
+        mj_step(m, d);
+        if (!hook.captured()) throw std::runtime_error("mjcb_control was not called");
+        sample.log = hook.log();
+      } else {
+        // The final state: a first-stage evaluation without a commit (as SimulateAnalytic).
+        loop->Compute(t, sample.x, sample.omega, &sample.log);
+      }
+      if (ideal) {
+        // Ideal actuation: the speed the plant applies in this step's first stage (the row's
+        // T and tau are first-stage values too), sqrt(max(u_i, 0)), not clipped to Omega_max.
+        for (int i = 0; i < 4; ++i) {
+          sample.omega[i] = sample.log.u[i] > 0.0 ? std::sqrt(sample.log.u[i]) : 0.0;
+        }
+      }
+      metrics.Add(sample);  // every step, whatever the log rate
+      if (recorder && sample.x.AllFinite()) recorder->MaybeFrame(t, d, sample);
+      r.t_end = t;
+      const int warn = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
+                       d->warning[mjWARN_BADQVEL].number;
+      bool stop = false;
+      if (warn != warn0) {
+        plant_status = FlightStatus::kDiverged;
+        plant_reason = "MuJoCo reported an unstable simulation (bad qpos/qvel/qacc)";
+        plant_time = t;
+        stop = true;
+      } else if (sample.x.p_W.z() < -kBelowGround && metrics.status() == FlightStatus::kOk) {
+        plant_status = FlightStatus::kCrashed;
+        plant_reason = "sank below the ground (Z < -0.05 m) without lifting off";
+        plant_time = t;
+        stop = true;
+      }
+      if (metrics.status() != FlightStatus::kOk) stop = true;
+      if (o.cancel && o.cancel->load()) stop = true;
+      if (o.keep_timeseries && (k % log_stride == 0 || k == n_steps || stop)) {
+        const Eigen::Vector3d wind_a =
+            wind ? wind->Accel_W(t, sample.x.p_W) : Eigen::Vector3d::Zero();
+        AppendRow(sample, wind_a, &r.timeseries.data);
+      }
+      if (stop) break;
+      if (o.progress && k % progress_every == 0) {
+        Progress p{t, s.duration, recorder ? recorder->frames() : 0,
+                   recorder ? recorder->total() : 0, wall()};
+        o.progress(p);
+      }
+    }
+    if (recorder) {
+      recorder->Finish();
+      r.frames = recorder->frames();
+    }
+    const MetricsResult mr = metrics.Finish();
+    r.status = ToString(mr.status);
+    r.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
+    MetricsResult mr_out = mr;
+    if (plant_status != FlightStatus::kOk && mr.status == FlightStatus::kOk) {
+      r.status = ToString(plant_status);
+      r.status_time = plant_time;
+      mr_out.status_reason = plant_reason;
+    }
+    for (int c = 0; c < kNumChannels; ++c) {
+      r.iae[c] = mr.channel[c].iae;
+      r.ise[c] = mr.channel[c].ise;
+      r.itae[c] = mr.channel[c].itae;
+      r.itse[c] = mr.channel[c].itse;
+    }
+    r.peak_rotor_speed = mr.peak_omega.maxCoeff();
+    r.wall_time = wall();
+    const double flight_wall = r.wall_time - r.setup_time;
+    r.real_time_factor = flight_wall > 0 ? r.t_end / flight_wall : 0.0;
+    Airframe believed = quad->airframe();
+    if (s.controller_mass) believed.mass = *s.controller_mass;
+    r.metrics = MetricsJson(s, mr_out, r, quad->airframe(), believed);
+    if (o.progress) {
+      Progress p{r.t_end, s.duration, r.frames, recorder ? recorder->total() : 0, r.wall_time};
+      o.progress(p);
+    }
+  } catch (const std::exception& e) {
+    r.status = "error";
+    r.error = e.what();
+  }
+  if (d != nullptr) mj_deleteData(d);
+  return r;
+}
+
+std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& plant) {
+  FlightLoopConfig config;
+  config.controller = s.controller;
+  config.gains = s.gains.ToParamMap();
+  config.gains.erase("controller");
+  config.trajectory = s.trajectory;
+  config.trajectory_params = s.trajectory_params;
+  config.airframe = plant;
+  if (s.controller_mass) config.airframe.mass = *s.controller_mass;
+  config.actuation.mode = s.actuation;
+  std::string error;
+  std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
+  if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
+  return loop;
+}
+
+}  // namespace quadsim

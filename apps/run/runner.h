@@ -1,0 +1,92 @@
+// Runs one scenario: the MuJoCo plant (QuadModel + callbacks) with the flight loop evaluated in
+// mjcb_control at every integrator stage, logging, metrics, optional video.
+//
+// Thread safety: RunScenario may be called from many threads at once; each call owns its model
+// copy, mjData, controller and disturbance, and the results equal those of serial calls exactly.
+#ifndef QUADSIM_APPS_RUNNER_H_
+#define QUADSIM_APPS_RUNNER_H_
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "apps/io/scenario.h"
+#include "controller/control/flight_loop.h"
+
+namespace quadsim {
+
+// The logged time series, row-major: rows() rows of columns.size() values.
+struct TimeSeries {
+  std::vector<std::string> columns;  // SPEC §8 names: t, x, y, z, phi, ..., w1..w4, ...
+  std::vector<double> data;          // row-major
+  std::size_t rows() const { return columns.empty() ? 0 : data.size() / columns.size(); }
+  // Column index by name, or -1.
+  int Index(const std::string& name) const;
+  double At(std::size_t row, int col) const { return data[row * columns.size() + col]; }
+  // A whole column by name (empty when absent).
+  std::vector<double> Column(const std::string& name) const;
+};
+
+// Progress of a run, reported about every 1 % of simulated time and at the end.
+struct Progress {
+  double t = 0.0;         // s, simulated time reached
+  double duration = 0.0;  // s
+  int frames = 0;         // video frames written so far
+  int frames_total = 0;   // expected frames (0 without video)
+  double wall = 0.0;      // s since the start of the run
+};
+
+struct RunOptions {
+  bool keep_timeseries = true;  // false: do not store rows (studies that need only metrics)
+  // Video: when non-empty (and the scenario's video.enabled), an MP4 is written here
+  // (via a temporary file and rename) and the last frame as PNG to last_frame_path.
+  std::string video_path;
+  std::string last_frame_path;
+  std::function<void(const Progress&)> progress;  // may be empty; called from the run's thread
+  const std::atomic<bool>* cancel = nullptr;       // when set to true the run stops early
+};
+
+// Per-channel values in the order x, y, z, phi, theta, psi.
+using Channels = Eigen::Matrix<double, 6, 1>;
+
+struct RunResult {
+  std::string status = "ok";  // ok | diverged | crashed (SPEC §7); "error" if the run failed
+  double status_time = -1.0;  // s, when the status was set (-1 for ok)
+  std::string error;          // internal error message when status == "error"
+  double t_end = 0.0;         // s, simulated time reached
+  Channels iae = Channels::Zero(), ise = Channels::Zero();
+  Channels itae = Channels::Zero(), itse = Channels::Zero();
+  double peak_rotor_speed = 0.0;  // rad/s, max over rotors and time
+  double wall_time = 0.0;         // s, the whole call (setup, flight, video)
+  double setup_time = 0.0;        // s, of wall_time: model (load on first use, clone), mjData,
+                                  // controller and video set-up, before the first step
+  double real_time_factor = 0.0;  // simulated s per wall s of the flight (wall - setup)
+  int frames = 0;                 // video frames written
+  // The full metrics.json content (SPEC §8), including the scenario echo.
+  nlohmann::json metrics;
+  TimeSeries timeseries;  // empty when !keep_timeseries
+};
+
+// Checks that everything the scenario references loads (model, gains, wind, trajectory,
+// controller) without running it. Throws ScenarioError on bad input.
+void ValidateScenario(const Scenario& scenario);
+
+// Flies the scenario. Bad input throws ScenarioError; a MuJoCo error or other internal failure
+// gives status "error" with the message (the process is never killed). Flight outcomes
+// (diverged, crashed) are results, not errors.
+RunResult RunScenario(const Scenario& scenario, const RunOptions& options = {});
+
+// The closed loop (controller, trajectory, allocation) of a scenario for a plant with airframe
+// `plant` (the controller is told `controller_mass` when the scenario sets it). RunScenario and
+// the studies' analytic flights both build it here, so both plants see the same control.
+// Throws ScenarioError on bad controller settings.
+std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& scenario, const Airframe& plant);
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_RUNNER_H_

@@ -1,0 +1,741 @@
+#include "apps/study/studies.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "apps/io/input_error.h"
+#include "apps/io/outputs.h"
+#include "controller/vehicle/analytic_plant.h"
+#include "controller/control/flight_loop.h"
+#include "controller/sim/metrics.h"
+#include "plugin/quad_model.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- the plant airframe of a scenario (what the MJCF says, with mass and mode overridden),
+// cached: loading and SetMass (mj_setConst) are far slower than one analytic flight.
+Airframe PlantAirframe(const Scenario& s) {
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const QuadModel>> models;
+  static std::map<std::tuple<std::string, double, int>, Airframe> airframes;
+  const double mass = s.mass ? *s.mass : -1.0;
+  const auto key = std::make_tuple(s.model, mass, static_cast<int>(s.actuation));
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = airframes.find(key);
+  if (it != airframes.end()) return it->second;
+  try {
+    auto& base = models[s.model];
+    if (!base) base = std::shared_ptr<const QuadModel>(QuadModel::Load(s.model).release());
+    std::unique_ptr<QuadModel> quad = base->Clone();
+    if (s.mass) quad->SetMass(*s.mass);
+    quad->SetMode(s.actuation);
+    return airframes[key] = quad->airframe();
+  } catch (const ModelError& e) {
+    throw ScenarioError(s.file + ": key 'model': " + e.what());
+  }
+}
+
+// Row of the trace from a sample (TraceColumns() order).
+void AppendTraceRow(const FlightSample& s, std::vector<double>* out) {
+  const FlightLog& l = s.log;
+  const double row[] = {s.t,
+                        s.x.p_W.x(), s.x.p_W.y(), s.x.p_W.z(),
+                        s.x.euler.x(), s.x.euler.y(), s.x.euler.z(),
+                        l.ref.p.x(), l.ref.p.y(), l.ref.p.z(),
+                        l.euler_des.x(), l.euler_des.y(), l.euler_des.z(),
+                        l.thrust, l.torque.x(), l.torque.y(), l.torque.z(),
+                        s.omega[0], s.omega[1], s.omega[2], s.omega[3]};
+  out->insert(out->end(), std::begin(row), std::end(row));
+}
+
+// Tracks max |p - p_des| over [t_from, end].
+struct FinalErrorTracker {
+  double t_from = 0.0;
+  double value = NAN;
+  void Add(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& p_des) {
+    if (t + 1e-9 < t_from) return;
+    const double e = (p - p_des).norm();
+    if (!std::isfinite(e)) {
+      value = INFINITY;
+    } else if (!(value >= e)) {  // NaN (first sample) or larger
+      value = e;
+    }
+  }
+};
+
+long long TraceStride(const Scenario& s, double trace_dt) {
+  return std::max<long long>(1, std::llround(trace_dt / s.dt));
+}
+
+Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
+  Flight f;
+  f.duration = s.duration;
+  const Airframe plant_af = PlantAirframe(s);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, plant_af);
+  std::unique_ptr<Disturbance> wind;
+  if (s.wind.type != "none") {
+    std::string error;
+    wind = s.wind.Make(&error);
+    if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
+  }
+  const AnalyticPlant plant(plant_af, wind.get());
+  MetricsConfig mc;
+  mc.omega_max = plant_af.omega_max;
+  MetricsAccumulator metrics(mc);
+  FinalErrorTracker fe;
+  fe.t_from = s.duration * (1.0 - o.final_window);
+  const bool trace = o.trace_dt > 0.0;
+  const long long stride = trace ? TraceStride(s, o.trace_dt) : 1;
+  if (trace) f.trace.columns = TraceColumns();
+
+  // The timing contract of controller/sim/simulate_analytic.h (and of the MuJoCo runner): commit at
+  // the start of each step, record the first stage, integrate with Compute at every stage.
+  PlantState x;
+  x.body.p_W = s.initial.position;
+  x.body.euler = s.initial.euler;
+  x.omega = s.initial.rotor_speeds ? *s.initial.rotor_speeds
+                                   : Eigen::Vector4d::Constant(plant_af.HoverSpeed());
+  loop->Reset();
+  const double dt = s.dt;
+  const long long n_steps = std::llround(s.duration / dt);
+  const bool ideal = plant_af.mode == ActuationMode::kIdeal;
+  constexpr double kBelowGround = 0.05;  // m, as apps/run/runner.cc
+  bool sank = false;
+  double sank_time = -1.0;
+  FlightSample sample;
+  for (long long k = 0; k <= n_steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (k < n_steps) loop->CommitStep(t, x.body, x.omega);
+    const ActuatorCommand c1 = loop->Compute(t, x.body, x.omega, &sample.log);
+    sample.t = t;
+    sample.x = x.body;
+    sample.omega = x.omega;
+    if (ideal) {
+      // As the MuJoCo runner logs it: the speed applied in this step's first stage.
+      for (int i = 0; i < 4; ++i) sample.omega[i] = c1.u[i] > 0.0 ? std::sqrt(c1.u[i]) : 0.0;
+    }
+    metrics.Add(sample);
+    // As the MuJoCo runner: sinking below the ground without lifting off is a crash.
+    if (metrics.status() == FlightStatus::kOk && sample.x.p_W.z() < -kBelowGround) {
+      sank = true;
+      sank_time = t;
+    }
+    if (o.final_error) fe.Add(t, sample.x.p_W, sample.log.ref.p);
+    if (trace && (k % stride == 0 || k == n_steps)) AppendTraceRow(sample, &f.trace.data);
+    f.t_end = t;
+    if (k == n_steps) break;
+    if (metrics.status() != FlightStatus::kOk || sank) break;
+    if (o.cancel && o.cancel->load()) break;
+    int stage = 0;
+    plant.StepRK4(
+        t, dt,
+        [&](double ts, const PlantState& xs) {
+          if (stage++ == 0 || o.zero_order_hold) return c1;
+          return loop->Compute(ts, xs.body, xs.omega, nullptr);
+        },
+        &x);
+  }
+  const MetricsResult mr = metrics.Finish();
+  f.status = ToString(mr.status);
+  f.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
+  f.status_reason = mr.status_reason;
+  if (sank && mr.status == FlightStatus::kOk) {
+    f.status = ToString(FlightStatus::kCrashed);
+    f.status_time = sank_time;
+    f.status_reason = "sank below the ground (Z < -0.05 m) without lifting off";
+  }
+  for (int c = 0; c < kNumChannels; ++c) {
+    f.iae[c] = mr.channel[c].iae;
+    f.ise[c] = mr.channel[c].ise;
+    f.itae[c] = mr.channel[c].itae;
+    f.itse[c] = mr.channel[c].itse;
+  }
+  f.chattering = mr.chattering;
+  f.peak_rotor_speed = mr.peak_omega.maxCoeff();
+  f.time_saturated = mr.time_saturated.maxCoeff();
+  f.final_error = f.ok() && o.final_error ? fe.value : NAN;
+  return f;
+}
+
+Flight FlyMujoco(const Scenario& s, const FlyOptions& o) {
+  RunOptions ro;
+  ro.keep_timeseries = o.final_error || o.trace_dt > 0.0;
+  ro.cancel = o.cancel;
+  Scenario every_step = s;  // rows at every step (the trace and final error decimate them)
+  every_step.log_rate = 1.0 / s.dt;
+  every_step.video.enabled = false;
+  RunResult r = RunScenario(every_step, ro);
+  Flight f;
+  f.duration = s.duration;
+  f.status = r.status;
+  f.status_time = r.status_time;
+  f.error = r.error;
+  if (r.status == "error") return f;
+  f.status_reason = r.metrics.value("status_reason", std::string());
+  f.t_end = r.t_end;
+  f.iae = r.iae;
+  f.ise = r.ise;
+  f.itae = r.itae;
+  f.itse = r.itse;
+  const nlohmann::json& ch = r.metrics["chattering"];
+  f.chattering << ch.value("T", 0.0), ch.value("tau_phi", 0.0), ch.value("tau_theta", 0.0),
+      ch.value("tau_psi", 0.0);
+  f.peak_rotor_speed = r.peak_rotor_speed;
+  for (const auto& v : r.metrics["rotor"]["time_saturated"]) {
+    f.time_saturated = std::max(f.time_saturated, v.get<double>());
+  }
+  const TimeSeries& ts = r.timeseries;
+  if (ts.rows() == 0) return f;
+  if (o.final_error) {
+    FinalErrorTracker fe;
+    fe.t_from = s.duration * (1.0 - o.final_window);
+    const int ct = ts.Index("t"), cx = ts.Index("x"), cxd = ts.Index("x_des");
+    for (std::size_t k = 0; k < ts.rows(); ++k) {
+      const Eigen::Vector3d p(ts.At(k, cx), ts.At(k, cx + 1), ts.At(k, cx + 2));
+      const Eigen::Vector3d pd(ts.At(k, cxd), ts.At(k, cxd + 1), ts.At(k, cxd + 2));
+      fe.Add(ts.At(k, ct), p, pd);
+    }
+    f.final_error = f.ok() ? fe.value : NAN;
+  }
+  if (o.trace_dt > 0.0) {
+    const long long stride = TraceStride(s, o.trace_dt);
+    std::vector<int> cols;
+    for (const std::string& name : TraceColumns()) {
+      const int c = ts.Index(name);
+      if (c < 0) throw std::runtime_error("runner time series has no column '" + name + "'");
+      cols.push_back(c);
+    }
+    f.trace.columns = TraceColumns();
+    const std::size_t n = ts.rows();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (static_cast<long long>(k) % stride != 0 && k + 1 != n) continue;
+      for (int c : cols) f.trace.data.push_back(ts.At(k, c));
+    }
+  }
+  return f;
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string TempPath(const std::string& path, const std::string& what) {
+  static std::atomic<int> counter{0};
+  const fs::path p(path);
+  return (p.parent_path() / ("." + p.filename().string() + "." + what + "." +
+                             std::to_string(getpid()) + "." + std::to_string(counter++)))
+      .string();
+}
+
+// Writes the trace as a gnuplot data file (NaN for non-finite values).
+void WriteTraceData(const std::string& path, const TimeSeries& ts) {
+  std::ofstream out(path);
+  if (!out) throw OutputError(path + ": cannot create the figure data");
+  const std::size_t n = ts.columns.size();
+  char buf[32];
+  std::string line;
+  for (std::size_t r = 0; r < ts.rows(); ++r) {
+    line.clear();
+    for (std::size_t c = 0; c < n; ++c) {
+      const double v = ts.data[r * n + c];
+      if (c) line += ' ';
+      if (std::isfinite(v)) {
+        std::snprintf(buf, sizeof buf, "%.9g", v);
+        line += buf;
+      } else {
+        line += "NaN";
+      }
+    }
+    line += '\n';
+    out << line;
+  }
+  if (!out) throw OutputError(path + ": cannot write the figure data");
+}
+
+// Distinct colours for up to 8 curves, then cycling.
+const char* Colour(std::size_t i) {
+  static const char* kColours[] = {"#d95f02", "#1b9e77", "#7570b3", "#e7298a",
+                                   "#66a61e", "#e6ab02", "#a6761d", "#1f78b4"};
+  return kColours[i % 8];
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// StudyReader
+
+namespace {
+
+void SetYamlPath(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+                 const YAML::Node& value) {
+  if (i + 1 == parts.size()) {
+    node[parts[i]] = value;
+    return;
+  }
+  YAML::Node child = node[parts[i]];
+  if (!child.IsDefined() || !child.IsMap()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  SetYamlPath(node[parts[i]], parts, i + 1, value);
+}
+
+}  // namespace
+
+StudyReader::StudyReader(std::shared_ptr<const std::string> file,
+                         std::shared_ptr<const std::string> dir, YAML::Node node,
+                         std::string prefix,
+                         std::shared_ptr<const std::map<std::string, std::string>> overrides)
+    : file_(std::move(file)),
+      dir_(std::move(dir)),
+      node_(std::move(node)),
+      prefix_(std::move(prefix)),
+      overrides_(std::move(overrides)) {}
+
+StudyReader StudyReader::Parse(const std::string& text, const std::string& file,
+                               const std::string& dir,
+                               const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ": key '(syntax)': " +
+                        e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ScenarioError(file + ":1: key '(top level)': expected a map of keys");
+  auto set_map = std::make_shared<std::map<std::string, std::string>>();
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ScenarioError(file + ": --set " + o + ": key '" + o + "': expected key=value");
+    }
+    const std::string key = o.substr(0, eq);
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+      if (part.empty()) {
+        throw ScenarioError(file + ": --set " + o + ": key '" + key + "': empty path element");
+      }
+      parts.push_back(part);
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ScenarioError(file + ": --set " + o + ": key '" + key + "': " + e.msg);
+    }
+    SetYamlPath(root, parts, 0, value);
+    (*set_map)[key] = o;
+  }
+  return StudyReader(std::make_shared<const std::string>(file),
+                     std::make_shared<const std::string>(dir), root, "", set_map);
+}
+
+StudyReader StudyReader::Load(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  std::error_code ec;
+  if (!in || !fs::is_regular_file(path, ec)) {
+    throw ScenarioError(path + ":0: key '(file)': cannot read the study file");
+  }
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string dir = fs::path(path).parent_path().empty()
+                              ? std::string(".")
+                              : fs::path(path).parent_path().string();
+  return Parse(buf.str(), path, dir, overrides);
+}
+
+std::string StudyReader::Key(const std::string& k) const {
+  return prefix_.empty() ? k : prefix_ + "." + k;
+}
+
+YAML::Node StudyReader::Get(const std::string& k) {
+  known_.insert(k);
+  YAML::Node child = node_[k];
+  if (child.IsDefined() && child.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+  return child;
+}
+
+bool StudyReader::Has(const std::string& k) { return Get(k).IsDefined(); }
+
+void StudyReader::Fail(const std::string& k, const YAML::Node& n, const std::string& what) const {
+  ThrowInputError(*file_, *overrides_, Key(k), n, node_, what);
+}
+
+std::string StudyReader::Describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  if (n.IsMap()) return "a map";
+  return "nothing";
+}
+
+double StudyReader::ToNumber(const std::string& k, const YAML::Node& n) const {
+  double v = 0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+    Fail(k, n, "expected a number, got " + Describe(n));
+  }
+  if (!std::isfinite(v)) Fail(k, n, "must be finite");
+  return v;
+}
+
+std::vector<double> StudyReader::ToNumbers(const std::string& k, const YAML::Node& n) const {
+  std::vector<double> out;
+  if (n.IsScalar()) {
+    out.push_back(ToNumber(k, n));
+    return out;
+  }
+  if (!n.IsSequence() || n.size() == 0) Fail(k, n, "expected a list of numbers, got " + Describe(n));
+  for (std::size_t i = 0; i < n.size(); ++i) out.push_back(ToNumber(k, n[i]));
+  return out;
+}
+
+std::string StudyReader::ToScalar(const std::string& k, const YAML::Node& n) const {
+  if (!n.IsScalar()) Fail(k, n, "expected a single value, got " + Describe(n));
+  return n.Scalar();
+}
+
+double StudyReader::Number(const std::string& k, double def, double lo, double hi) {
+  YAML::Node n = Get(k);
+  if (!n.IsDefined()) return def;
+  const double v = ToNumber(k, n);
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "], got " << v;
+    Fail(k, n, os.str());
+  }
+  return v;
+}
+
+long long StudyReader::Integer(const std::string& k, long long def, long long lo, long long hi) {
+  YAML::Node n = Get(k);
+  if (!n.IsDefined()) return def;
+  long long v = 0;
+  if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
+    Fail(k, n, "expected an integer, got " + Describe(n));
+  }
+  if (v < lo || v > hi) {
+    Fail(k, n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                   std::to_string(v));
+  }
+  return v;
+}
+
+bool StudyReader::Bool(const std::string& k, bool def) {
+  YAML::Node n = Get(k);
+  if (!n.IsDefined()) return def;
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    Fail(k, n, "expected true or false, got " + Describe(n));
+  }
+  return v;
+}
+
+std::string StudyReader::String(const std::string& k, const std::string& def) {
+  YAML::Node n = Get(k);
+  if (!n.IsDefined()) return def;
+  return ToScalar(k, n);
+}
+
+std::string StudyReader::Choice(const std::string& k, const std::string& def,
+                                const std::vector<std::string>& choices) {
+  YAML::Node n = Get(k);
+  const std::string v = String(k, def);
+  for (const auto& c : choices) {
+    if (v == c) return v;
+  }
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  Fail(k, n, "'" + v + "' is not one of: " + list);
+}
+
+std::string StudyReader::Resolve(const std::string& p) const {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(*dir_) / p).lexically_normal().string();
+}
+
+std::string StudyReader::ExistingFile(const std::string& k) {
+  YAML::Node n = Get(k);
+  if (!n.IsDefined()) return "";
+  const std::string raw = ToScalar(k, n);
+  if (raw.empty()) Fail(k, n, "empty path");
+  const std::string p = Resolve(raw);
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) Fail(k, n, "file not found: " + p);
+  return p;
+}
+
+StudyReader StudyReader::Child(const std::string& k) {
+  YAML::Node n = Get(k);
+  if (!n.IsMap()) Fail(k, n, "expected a map of keys, got " + Describe(n));
+  return StudyReader(file_, dir_, n, Key(k), overrides_);
+}
+
+StudyReader StudyReader::Sub(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsMap()) Fail(key, node, "expected a map of keys, got " + Describe(node));
+  return StudyReader(file_, dir_, node, Key(key), overrides_);
+}
+
+void StudyReader::Finish() const {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (known_.count(k) == 0) {
+      std::string list;
+      for (const auto& c : known_) list += (list.empty() ? "" : ", ") + c;
+      Fail(k, it->first, "unknown key (known here: " + list + ")");
+    }
+  }
+}
+
+std::string YamlFlow(const YAML::Node& n) {
+  YAML::Emitter out;
+  out << YAML::Flow << n;
+  return out.c_str();
+}
+
+Airframe StudyPlantAirframe(const Scenario& s) { return PlantAirframe(s); }
+
+const char* ToString(StudyPlant plant) {
+  return plant == StudyPlant::kAnalytic ? "analytic" : "mujoco";
+}
+
+bool ParseStudyPlant(const std::string& text, StudyPlant* plant) {
+  if (text == "mujoco") {
+    *plant = StudyPlant::kMujoco;
+  } else if (text == "analytic") {
+    *plant = StudyPlant::kAnalytic;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const std::vector<std::string>& TraceColumns() {
+  static const std::vector<std::string> kColumns = {
+      "t", "x", "y", "z", "phi", "theta", "psi", "x_des", "y_des", "z_des", "phi_des",
+      "theta_des", "psi_des", "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4"};
+  return kColumns;
+}
+
+Flight Fly(const Scenario& s, const FlyOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  Flight f;
+  if (o.plant == StudyPlant::kAnalytic) {
+    try {
+      f = FlyAnalytic(s, o);
+    } catch (const ScenarioError&) {
+      throw;
+    } catch (const std::exception& e) {
+      f = Flight();
+      f.duration = s.duration;
+      f.status = "error";
+      f.error = e.what();
+    }
+  } else {
+    if (o.zero_order_hold) {
+      throw ScenarioError(s.file + ": zero-order hold is available on the analytic plant only");
+    }
+    f = FlyMujoco(s, o);
+  }
+  f.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return f;
+}
+
+nlohmann::json FlightJson(const Flight& f) {
+  nlohmann::json j;
+  j["status"] = f.status;
+  j["status_time"] = f.status_time >= 0 ? nlohmann::json(f.status_time) : nlohmann::json();
+  j["status_reason"] = f.status_reason;
+  if (!f.error.empty()) j["error"] = f.error;
+  j["duration"] = f.duration;
+  j["t_end"] = f.t_end;
+  const char* kSets[] = {"iae", "ise", "itae", "itse"};
+  const Channels* sets[] = {&f.iae, &f.ise, &f.itae, &f.itse};
+  for (int k = 0; k < 4; ++k) {
+    nlohmann::json m = nlohmann::json::object();
+    for (int c = 0; c < kNumChannels; ++c) m[ChannelName(c)] = (*sets[k])[c];
+    j[kSets[k]] = m;
+  }
+  j["iae_total"] = f.iae_total();
+  j["chattering"] = {{"T", f.chattering[0]},
+                     {"tau_phi", f.chattering[1]},
+                     {"tau_theta", f.chattering[2]},
+                     {"tau_psi", f.chattering[3]}};
+  j["peak_rotor_speed"] = f.peak_rotor_speed;
+  j["time_saturated"] = f.time_saturated;
+  j["final_error"] = std::isfinite(f.final_error) ? nlohmann::json(f.final_error)
+                                                  : nlohmann::json();
+  j["wall_time"] = f.wall_time;
+  return j;
+}
+
+void RunGnuplot(const std::string& anchor_path, const std::string& script) {
+  const std::string file = TempPath(anchor_path, "gp");
+  {
+    std::ofstream out(file);
+    out << script;
+    if (!out) throw OutputError(file + ": cannot write the gnuplot script");
+  }
+  const std::string cmd = "gnuplot " + Quote(file) + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::remove(file.c_str());
+  if (rc != 0) throw OutputError(anchor_path + ": gnuplot failed (is gnuplot-nox installed?)");
+}
+
+namespace {
+
+// Writes each curve's data file; returns their names (removed by the caller).
+std::vector<std::string> WriteCurveData(const std::string& path,
+                                        const std::vector<OverlayCurve>& curves) {
+  std::vector<std::string> files;
+  try {
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      files.push_back(TempPath(path, "dat" + std::to_string(i)));
+      WriteTraceData(files.back(), *curves[i].trace);
+    }
+  } catch (...) {
+    for (const auto& f : files) std::remove(f.c_str());
+    throw;
+  }
+  return files;
+}
+
+// Renders `body` (plot commands writing to the output named by the caller) into `path`
+// atomically: gnuplot writes a temporary PNG that is renamed when complete.
+void RenderAtomic(const std::string& path, const std::vector<std::string>& data_files,
+                  const std::string& header, const std::string& body) {
+  const std::string tmp = TempPath(path, "png");
+  std::ostringstream gp;
+  gp << header << "set output " << Quote(tmp) << "\n" << body << "unset output\n";
+  try {
+    RunGnuplot(path, gp.str());
+  } catch (...) {
+    for (const auto& f : data_files) std::remove(f.c_str());
+    std::remove(tmp.c_str());
+    throw;
+  }
+  for (const auto& f : data_files) std::remove(f.c_str());
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot rename: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void WriteOverlayFigure(const std::string& path, const std::string& title,
+                        const std::vector<OverlayCurve>& curves,
+                        const std::vector<OverlayPanel>& panels, double t0, double t1) {
+  if (curves.empty() || panels.empty()) return;
+  const std::vector<std::string> files = WriteCurveData(path, curves);
+  auto col = [&](std::size_t curve, const std::string& name) {
+    const int c = curves[curve].trace->Index(name);
+    if (c < 0) throw OutputError(path + ": no column '" + name + "' in the trace");
+    return std::to_string(c + 1);
+  };
+  std::ostringstream hdr, body;
+  const int height = std::max(500, 300 * static_cast<int>(panels.size()));
+  hdr << "set terminal pngcairo size 1200," << height << " enhanced font 'Sans,11'\n"
+      << "set datafile missing 'NaN'\nset grid\nset key outside right top box opaque\n";
+  if (t1 > t0) hdr << "set xrange [" << t0 << ":" << t1 << "]\n";
+  body << "set multiplot layout " << panels.size() << ",1 title " << Quote(title) << "\n";
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const OverlayPanel& panel = panels[p];
+    body << "set ylabel " << Quote(panel.ylabel) << "\n"
+         << "set xlabel " << (p + 1 == panels.size() ? Quote("time t [s]") : "''") << "\n"
+         << "plot ";
+    bool first = true;
+    if (!panel.reference.empty()) {
+      body << Quote(files[0]) << " using 1:" << col(0, panel.reference)
+           << " with lines lw 2 dt 2 lc rgb 'black' title 'reference'";
+      first = false;
+    }
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      body << (first ? "" : ", ") << Quote(files[i]) << " using 1:" << col(i, panel.column)
+           << " with lines lw 1.5 lc rgb '" << Colour(i) << "' title " << Quote(curves[i].title);
+      first = false;
+    }
+    body << "\n";
+  }
+  body << "unset multiplot\n";
+  RenderAtomic(path, files, hdr.str(), body.str());
+}
+
+void WritePath3dFigure(const std::string& path, const std::string& title,
+                       const std::vector<OverlayCurve>& curves) {
+  if (curves.empty()) return;
+  const std::vector<std::string> files = WriteCurveData(path, curves);
+  auto cols = [&](std::size_t curve, const std::string& a, const std::string& b,
+                  const std::string& c) {
+    const TimeSeries& ts = *curves[curve].trace;
+    return std::to_string(ts.Index(a) + 1) + ":" + std::to_string(ts.Index(b) + 1) + ":" +
+           std::to_string(ts.Index(c) + 1);
+  };
+  std::ostringstream hdr, body;
+  hdr << "set terminal pngcairo size 1100,900 enhanced font 'Sans,11'\n"
+      << "set datafile missing 'NaN'\nset grid\nset key outside right top box opaque\n";
+  body << "set title " << Quote(title) << "\n"
+       << "set xlabel 'X [m]'\nset ylabel 'Y [m]'\nset zlabel 'Z [m]' rotate parallel\n"
+       << "set view 60,30\nset ticslevel 0\n"
+       << "splot " << Quote(files[0]) << " using " << cols(0, "x_des", "y_des", "z_des")
+       << " with lines lw 2 dt 2 lc rgb 'black' title 'reference'";
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    body << ", " << Quote(files[i]) << " using " << cols(i, "x", "y", "z")
+         << " with lines lw 1.5 lc rgb '" << Colour(i) << "' title " << Quote(curves[i].title);
+  }
+  body << "\n";
+  RenderAtomic(path, files, hdr.str(), body.str());
+}
+
+std::vector<OverlayPanel> PositionPanels() {
+  return {{"X [m]", "x", "x_des"}, {"Y [m]", "y", "y_des"}, {"Z [m]", "z", "z_des"}};
+}
+
+std::vector<OverlayPanel> AttitudePanels() {
+  return {{"roll {/Symbol f} [rad]", "phi", ""},
+          {"pitch {/Symbol q} [rad]", "theta", ""},
+          {"yaw {/Symbol y} [rad]", "psi", "psi_des"}};
+}
+
+std::vector<OverlayPanel> ControlPanels() {
+  return {{"thrust T [N]", "T", ""},
+          {"{/Symbol t}_{/Symbol f} [N m]", "tau_phi", ""},
+          {"{/Symbol t}_{/Symbol q} [N m]", "tau_theta", ""},
+          {"{/Symbol t}_{/Symbol y} [N m]", "tau_psi", ""}};
+}
+
+std::string FormatFixed(double v, int digits) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace quadsim

@@ -1,0 +1,207 @@
+// Studies: many flights of one scenario family, in parallel, deterministically (thesis §4.3,
+// §5.4, §5.5). The building blocks of `quadsim sweep`, `quadsim compare` and `quadsim tune`:
+//
+//   - ParallelFor: std::thread work sharing; every job writes its result by index, so a study
+//     gives bit-identical results with any number of threads.
+//   - Fly: one scenario on the MuJoCo plant (RunScenario) or on the analytic plant (the same
+//     FlightLoop on AnalyticPlant::StepRK4, no MuJoCo stepping; about 3x faster), returning the
+//     metrics the studies tabulate and optionally a decimated trace for overlay figures.
+//   - Overlay figures (gnuplot, pngcairo) of several traces against their reference.
+//
+// The study files (SWEEP.yaml, TUNE.yaml) are documented in apps/studies/README.md.
+#ifndef QUADSIM_APPS_STUDIES_H_
+#define QUADSIM_APPS_STUDIES_H_
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "apps/run/runner.h"
+#include "controller/tune/parallel_for.h"
+#include "apps/io/scenario.h"
+
+namespace quadsim {
+
+// ---------------------------------------------------------------------------------------------
+// Study files (SWEEP.yaml, TUNE.yaml): YAML maps read with messages "FILE:LINE: key 'a.b': what"
+// (thrown as ScenarioError, so the command line exits 2).
+
+class StudyReader {
+ public:
+  // Loads `path` and applies `overrides` ("a.b=value", value parsed as YAML). Throws
+  // ScenarioError when the file cannot be read or parsed or the top level is not a map.
+  static StudyReader Load(const std::string& path, const std::vector<std::string>& overrides);
+  // Reads YAML text (tests); relative paths resolve against `dir`.
+  static StudyReader Parse(const std::string& text, const std::string& file,
+                           const std::string& dir, const std::vector<std::string>& overrides);
+
+  const std::string& file() const { return *file_; }
+  const std::string& dir() const { return *dir_; }
+  const YAML::Node& node() const { return node_; }
+  // "prefix.k" (or "k" at the top level).
+  std::string Key(const std::string& k) const;
+
+  // The child (undefined when absent or null); marks k as known.
+  YAML::Node Get(const std::string& k);
+  bool Has(const std::string& k);
+  double Number(const std::string& k, double def, double lo, double hi);
+  long long Integer(const std::string& k, long long def, long long lo, long long hi);
+  bool Bool(const std::string& k, bool def);
+  std::string String(const std::string& k, const std::string& def);
+  std::string Choice(const std::string& k, const std::string& def,
+                     const std::vector<std::string>& choices);
+  // A path relative to the study file's folder; must name an existing file.
+  std::string ExistingFile(const std::string& k);
+  // A nested map.
+  StudyReader Child(const std::string& k);
+  // Reader for an arbitrary node under this one (list elements): key names it in messages.
+  StudyReader Sub(const YAML::Node& node, const std::string& key) const;
+
+  // Converters with messages naming `k` under this reader.
+  double ToNumber(const std::string& k, const YAML::Node& n) const;
+  std::vector<double> ToNumbers(const std::string& k, const YAML::Node& n) const;
+  std::string ToScalar(const std::string& k, const YAML::Node& n) const;
+
+  [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const;
+  // Refuses every key of the map that no Get/Has asked for.
+  void Finish() const;
+
+  static std::string Describe(const YAML::Node& n);
+  // A path relative to dir() (absolute paths unchanged).
+  std::string Resolve(const std::string& p) const;
+
+ private:
+  StudyReader(std::shared_ptr<const std::string> file, std::shared_ptr<const std::string> dir,
+              YAML::Node node, std::string prefix,
+              std::shared_ptr<const std::map<std::string, std::string>> overrides);
+  std::shared_ptr<const std::string> file_, dir_;
+  YAML::Node node_;
+  std::string prefix_;
+  std::shared_ptr<const std::map<std::string, std::string>> overrides_;  // key -> "key=value"
+  std::set<std::string> known_;
+};
+
+// A YAML node as the text of a `--set key=value` value (flow style, one line).
+std::string YamlFlow(const YAML::Node& n);
+
+// ---------------------------------------------------------------------------------------------
+// One flight
+
+enum class StudyPlant {
+  kMujoco,    // RunScenario: the MuJoCo plant with the plugin (the product)
+  kAnalytic,  // the analytic plant (3.40)/(3.42) with the same FlightLoop (fast; no ground)
+};
+const char* ToString(StudyPlant plant);
+bool ParseStudyPlant(const std::string& text, StudyPlant* plant);
+
+// Columns of Flight::trace, in this order (SPEC §8 names).
+const std::vector<std::string>& TraceColumns();
+
+struct FlyOptions {
+  StudyPlant plant = StudyPlant::kMujoco;
+  // > 0: keep a trace with a row every trace_dt seconds (rounded to whole steps; trace_dt <= dt
+  // keeps every step). 0: no trace.
+  double trace_dt = 0.0;
+  // Fraction of the duration at the end of the run over which final_error is measured.
+  double final_window = 0.2;
+  // Compute final_error (needs the full series from the MuJoCo runner: more memory).
+  bool final_error = true;
+  // Analytic plant only: a digital controller, evaluated once per step at its start and held
+  // over the RK4 stages (zero-order hold at 1/dt), instead of at every stage (SPEC §6). With
+  // sign() switching, stage evaluation lets the switching happen between the stages of a step,
+  // so the logged (first-stage) inputs look smooth; under a hold it shows step by step.
+  bool zero_order_hold = false;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct Flight {
+  std::string status = "ok";  // ok | diverged | crashed | error
+  double status_time = -1.0;  // s, when the status was set (-1 for ok)
+  std::string status_reason;  // e.g. "Z < 0" (empty for ok)
+  std::string error;          // internal error message when status == "error"
+  double duration = 0.0;      // s, the scenario's duration
+  double t_end = 0.0;         // s, simulated time reached
+  Channels iae = Channels::Zero(), ise = Channels::Zero();
+  Channels itae = Channels::Zero(), itse = Channels::Zero();
+  // Total variation per second of T [N/s], tau_phi, tau_theta, tau_psi [N m/s] (SPEC §7).
+  Eigen::Vector4d chattering = Eigen::Vector4d::Zero();
+  double peak_rotor_speed = 0.0;  // rad/s, max over rotors and time
+  double time_saturated = 0.0;    // s, max over rotors of the time the command was infeasible
+  // m, max |p - p_des| over the last final_window of the duration; NaN when the run did not
+  // reach that window or it was not computed.
+  double final_error = NAN;
+  double wall_time = 0.0;  // s
+  TimeSeries trace;        // TraceColumns(), empty unless FlyOptions::trace_dt > 0
+
+  bool ok() const { return status == "ok"; }
+  // Sum of the IAE of the six channels.
+  double iae_total() const { return iae.sum(); }
+};
+
+// Flies `scenario` (mass, controller, gains, wind, actuation ... as resolved) on the chosen
+// plant. Bad input throws ScenarioError; internal failures give status "error". Thread-safe.
+// On the analytic plant the run stops at the first non-ok status, as the MuJoCo runner does,
+// and starts from the scenario's initial state with the rotors at the scenario's initial
+// speeds (default: hover speed), like the runner.
+Flight Fly(const Scenario& scenario, const FlyOptions& options = {});
+
+// The airframe the plant of `scenario` has (the MJCF with the scenario's mass and actuation
+// mode). Cached; thread-safe. Throws ScenarioError when the model does not load.
+Airframe StudyPlantAirframe(const Scenario& scenario);
+
+// The metrics of a flight as JSON (status, status_time, iae/ise/itae/itse per channel,
+// chattering, peak rotor speed, final error, t_end, wall_time).
+nlohmann::json FlightJson(const Flight& f);
+
+// ---------------------------------------------------------------------------------------------
+// Figures
+
+// One curve of an overlay figure.
+struct OverlayCurve {
+  std::string title;      // legend entry
+  const TimeSeries* trace;  // TraceColumns() (or any series with the named columns)
+};
+
+// A panel: the column plotted for every curve, and optionally the reference column drawn once
+// (from the first curve) dashed in black.
+struct OverlayPanel {
+  std::string ylabel;
+  std::string column;
+  std::string reference;  // "" for none
+};
+
+// Writes one PNG with one panel per row (time on the x axis), every curve in every panel.
+// x_range: [t0, t1] to zoom (t1 <= t0: whole run). Throws OutputError when gnuplot fails.
+void WriteOverlayFigure(const std::string& path, const std::string& title,
+                        const std::vector<OverlayCurve>& curves,
+                        const std::vector<OverlayPanel>& panels, double t0 = 0.0,
+                        double t1 = 0.0);
+
+// A 3D path figure (X, Y, Z) of every curve with the first curve's reference.
+void WritePath3dFigure(const std::string& path, const std::string& title,
+                       const std::vector<OverlayCurve>& curves);
+
+// Runs a gnuplot script (written to a temporary file next to `anchor_path`). Throws OutputError
+// naming anchor_path when gnuplot fails.
+void RunGnuplot(const std::string& anchor_path, const std::string& script);
+
+// Standard panels: X/Y/Z (thesis Figs 5.22-5.24), phi/theta/psi, and the four control inputs.
+std::vector<OverlayPanel> PositionPanels();
+std::vector<OverlayPanel> AttitudePanels();
+std::vector<OverlayPanel> ControlPanels();
+
+// Text helpers for tables: "%.4f"-style fixed formatting, and CSV quoting.
+std::string FormatFixed(double v, int digits);
+std::string CsvField(const std::string& s);
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_STUDIES_H_

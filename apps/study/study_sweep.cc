@@ -1,0 +1,707 @@
+#include "apps/study/study_sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "apps/io/outputs.h"
+#include "apps/run/runner.h"
+#include "controller/sim/metrics.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kAxisNames[] = {"mass", "wind", "controller", "actuation", "seed"};
+
+std::string G10(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string Num17(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+// File-name-safe text.
+std::string Sanitize(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '-' || c == '_';
+    out += ok ? c : '_';
+  }
+  return out;
+}
+
+// ---- axis values from the file
+
+AxisValue MassValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+  const double m = r.ToNumber(key, n);
+  if (!(m > 0)) r.Fail(key, n, "masses must be > 0 kg");
+  return {n.Scalar(), {"mass=" + n.Scalar()}};
+}
+
+AxisValue WindValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+  if (n.IsScalar()) {
+    const std::string name = n.Scalar();
+    if (name == "none") return {"none", {"wind={type: none}"}};
+    Eigen::Vector3d a;
+    if (!ThesisWind(name, &a)) {
+      r.Fail(key, n, "'" + name + "' is not a wind level (none, thesis1, thesis2, thesis3, "
+                         "thesis; or a wind map as in a scenario)");
+    }
+    std::ostringstream os;
+    os << "wind={type: gust, amplitude: [" << a.x() << ", " << a.y() << ", " << a.z()
+       << "], omega: 0.1, phase: [0, 0, 0]}";
+    return {name == "thesis" ? "thesis3" : name, {os.str()}};
+  }
+  if (!n.IsMap()) r.Fail(key, n, "expected a wind level name or a wind map");
+  YAML::Node copy = YAML::Clone(n);
+  std::string label;
+  if (copy["label"]) {
+    label = r.ToScalar(key + ".label", copy["label"]);
+    copy.remove("label");
+  } else {
+    label = YamlFlow(copy);
+  }
+  // relative csv paths are relative to the sweep file
+  if (copy["csv"] && copy["csv"].IsScalar()) copy["csv"] = r.Resolve(copy["csv"].Scalar());
+  return {label, {"wind=" + YamlFlow(copy)}};
+}
+
+AxisValue ControllerValue(StudyReader& r, const std::string& key, const YAML::Node& n,
+                          const std::string& base_controller) {
+  std::string name, gains, label;
+  if (n.IsScalar()) {
+    name = n.Scalar();
+  } else if (n.IsMap()) {
+    StudyReader e = r.Sub(n, key);
+    YAML::Node cn = e.Get("controller");
+    if (!cn.IsDefined()) e.Fail("controller", n, "required (bsmc, smc or bsc)");
+    name = e.ToScalar("controller", cn);
+    gains = e.ExistingFile("gains");
+    label = e.String("label", "");
+    e.Finish();
+  } else {
+    r.Fail(key, n, "expected a controller name or {controller, gains, label}");
+  }
+  if (name != "bsmc" && name != "smc" && name != "bsc") {
+    r.Fail(key, n, "'" + name + "' is not one of: bsmc, smc, bsc");
+  }
+  AxisValue v;
+  v.label = !label.empty() ? label
+            : gains.empty() ? name
+                            : name + "(" + fs::path(gains).stem().string() + ")";
+  v.overrides.push_back("controller=" + name);
+  if (!gains.empty()) {
+    v.overrides.push_back("gains=" + gains);
+    v.overrides.push_back("gains_override=~");
+  } else if (name != base_controller) {
+    v.overrides.push_back("gains=~");
+    v.overrides.push_back("gains_override=~");
+  }
+  return v;
+}
+
+AxisValue ActuationValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+  const std::string a = r.ToScalar(key, n);
+  if (a != "ideal" && a != "bldc") r.Fail(key, n, "'" + a + "' is not one of: ideal, bldc");
+  return {a, {"actuation=" + a}};
+}
+
+AxisValue SeedValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+  long long v = 0;
+  if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v) || v < 0) {
+    r.Fail(key, n, "seeds must be integers >= 0");
+  }
+  return {n.Scalar(), {"seed=" + n.Scalar()}};
+}
+
+// Labels of the non-overlay axes with more than one value, for figure names and titles.
+std::string GroupName(const SweepSpec& spec, const SweepRun& r, int skip, const char* sep,
+                      const char* eq) {
+  std::string g;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (static_cast<int>(a) == skip || spec.axes[a].values.size() < 2) continue;
+    g += (g.empty() ? "" : sep) + spec.axes[a].name + eq + r.values[a];
+  }
+  return g;
+}
+
+std::string WindColumn(const Scenario& s) {
+  if (s.wind.type == "none") return "none";
+  if (s.wind.type == "gust" || s.wind.type == "constant") {
+    std::ostringstream os;
+    os << s.wind.type << "(" << s.wind.amplitude.x() << " " << s.wind.amplitude.y() << " "
+       << s.wind.amplitude.z() << ")";
+    return os.str();
+  }
+  return s.wind.type;
+}
+
+Scenario LoadPoint(const SweepSpec& spec, const std::vector<std::string>& overrides,
+                   const std::string& label) {
+  try {
+    Scenario s = LoadScenario(spec.base_file, overrides);
+    ValidateScenario(s);
+    return s;
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(spec.file + ": grid point '" + label + "': " + e.what());
+  }
+}
+
+// Thesis load claims (§5.4, §6.1): BSMC 18 kg (12 kg with the largest wind), SMC 10, BSC 13.
+}  // namespace
+
+std::string ThesisLoadClaim(const std::string& controller, const std::string& wind) {
+  if (wind == "none") {
+    if (controller == "bsmc") return "18";
+    if (controller == "smc") return "10";
+    if (controller == "bsc") return "13";
+  }
+  if (wind == "thesis3" && controller == "bsmc") return "12";
+  return "";
+}
+
+bool ThesisWind(const std::string& name, Eigen::Vector3d* a) {
+  if (name == "thesis1") {
+    *a = Eigen::Vector3d(0.5, 1.5, 3.5);
+  } else if (name == "thesis2") {
+    *a = Eigen::Vector3d(1, 2, 4);
+  } else if (name == "thesis3" || name == "thesis") {
+    *a = Eigen::Vector3d(2, 3, 5);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const std::string& dir,
+                         const std::vector<std::string>& overrides) {
+  StudyReader r = StudyReader::Parse(text, file, dir, overrides);
+  SweepSpec spec;
+  spec.file = file;
+  {
+    YAML::Node n = r.Get("base");
+    if (!n.IsDefined()) r.Fail("base", r.node(), "required (the base scenario file)");
+    spec.base_file = r.ExistingFile("base");
+  }
+  if (r.Has("set")) {
+    StudyReader st = r.Child("set");
+    for (auto it = st.node().begin(); it != st.node().end(); ++it) {
+      const std::string k = it->first.Scalar();
+      st.Get(k);
+      spec.base_overrides.push_back(k + "=" + YamlFlow(it->second));
+    }
+  }
+  Scenario base;
+  try {
+    base = LoadScenario(spec.base_file, spec.base_overrides);
+  } catch (const ScenarioError& e) {
+    r.Fail("base", r.node()["base"], e.what());
+  }
+  {
+    r.Get("plant");
+    ParseStudyPlant(r.Choice("plant", "mujoco", {"mujoco", "analytic"}), &spec.plant);
+  }
+  spec.final_window = r.Number("final_window", spec.final_window, 1e-6, 1.0);
+
+  const bool has_envelope = r.Has("envelope");
+  std::map<std::string, YAML::Node> grid_nodes;
+  StudyReader* grid_reader = nullptr;
+  std::unique_ptr<StudyReader> g;
+  if (r.Has("grid")) {
+    g = std::make_unique<StudyReader>(r.Child("grid"));
+    grid_reader = g.get();
+  }
+  for (const char* axis : kAxisNames) {
+    SweepAxis ax;
+    ax.name = axis;
+    if (grid_reader != nullptr && grid_reader->Has(axis)) {
+      ax.swept = true;
+      YAML::Node n = grid_reader->Get(axis);
+      if (has_envelope && ax.name == "mass") {
+        grid_reader->Fail(axis, n, "not allowed with 'envelope' (the envelope searches the mass)");
+      }
+      std::vector<YAML::Node> items;
+      if (n.IsSequence()) {
+        if (n.size() == 0) grid_reader->Fail(axis, n, "empty list");
+        for (std::size_t i = 0; i < n.size(); ++i) items.push_back(n[i]);
+      } else {
+        items.push_back(n);
+      }
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const std::string key = n.IsSequence() ? std::string(axis) + "[" + std::to_string(i) + "]"
+                                               : std::string(axis);
+        const YAML::Node& v = items[i];
+        if (ax.name == "mass") {
+          ax.values.push_back(MassValue(*grid_reader, key, v));
+        } else if (ax.name == "wind") {
+          ax.values.push_back(WindValue(*grid_reader, key, v));
+        } else if (ax.name == "controller") {
+          ax.values.push_back(ControllerValue(*grid_reader, key, v, base.controller));
+        } else if (ax.name == "actuation") {
+          ax.values.push_back(ActuationValue(*grid_reader, key, v));
+        } else {
+          ax.values.push_back(SeedValue(*grid_reader, key, v));
+        }
+      }
+      for (std::size_t i = 0; i < ax.values.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+          if (ax.values[i].label == ax.values[j].label) {
+            grid_reader->Fail(axis, n, "the value '" + ax.values[i].label + "' is listed twice");
+          }
+        }
+      }
+    } else {
+      // Not swept: the base scenario's value, no override.
+      std::string label;
+      if (ax.name == "mass") {
+        label = base.mass ? G10(*base.mass) : "model";
+      } else if (ax.name == "wind") {
+        label = base.wind.type == "none" ? "none" : "base";
+      } else if (ax.name == "controller") {
+        label = base.controller;
+      } else if (ax.name == "actuation") {
+        label = ToString(base.actuation);
+      } else {
+        label = std::to_string(base.seed);
+      }
+      ax.values.push_back({label, {}});
+    }
+    spec.axes.push_back(std::move(ax));
+  }
+  if (grid_reader != nullptr) grid_reader->Finish();
+
+  {
+    YAML::Node n = r.Get("figures");
+    if (n.IsDefined() && n.IsScalar()) {
+      spec.figures = r.Bool("figures", true);
+    } else if (n.IsDefined()) {
+      StudyReader f = r.Child("figures");
+      spec.figures = f.Bool("enabled", true);
+      YAML::Node on = f.Get("overlay");
+      spec.overlay = f.Choice("overlay", "", {"", "mass", "wind", "controller", "actuation",
+                                              "seed"});
+      if (has_envelope && spec.overlay == "mass") f.Fail("overlay", on, "no mass axis in an envelope");
+      spec.trace_dt = f.Number("trace_dt", spec.trace_dt, 1e-6, 10.0);
+      spec.max_figure_groups = static_cast<int>(f.Integer("max_groups", 24, 0, 10000));
+      f.Finish();
+    }
+  }
+  if (has_envelope) {
+    StudyReader e = r.Child("envelope");
+    spec.envelope.enabled = true;
+    spec.envelope.min = e.Number("min", spec.envelope.min, 1e-6, 1000.0);
+    spec.envelope.max = e.Number("max", spec.envelope.max, 1e-6, 1000.0);
+    spec.envelope.resolution = e.Number("resolution", spec.envelope.resolution, 1e-6, 1000.0);
+    spec.envelope.final_error = e.Number("final_error", spec.envelope.final_error, 0.0, 1e9);
+    if (!(spec.envelope.max > spec.envelope.min)) {
+      e.Fail("max", e.node()["max"], "must be above 'min'");
+    }
+    const double steps = (spec.envelope.max - spec.envelope.min) / spec.envelope.resolution;
+    if (steps > 1e7) e.Fail("resolution", e.node()["resolution"], "more than 1e7 grid masses");
+    e.Finish();
+  }
+  r.Finish();
+  return spec;
+}
+
+SweepSpec LoadSweepSpec(const std::string& path, const std::vector<std::string>& overrides) {
+  StudyReader probe = StudyReader::Load(path, {});
+  std::ifstream in(path);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return ParseSweepSpec(buf.str(), path, probe.dir(), overrides);
+}
+
+std::vector<SweepRun> ExpandGrid(const SweepSpec& spec) {
+  std::vector<SweepRun> runs;
+  std::vector<int> idx(spec.axes.size(), 0);
+  for (;;) {
+    SweepRun run;
+    run.index = static_cast<int>(runs.size());
+    run.value_index = idx;
+    std::vector<std::string> overrides = spec.base_overrides;
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      const AxisValue& v = spec.axes[a].values[idx[a]];
+      run.values.push_back(v.label);
+      if (spec.axes[a].swept) {
+        run.label += (run.label.empty() ? "" : " ") + spec.axes[a].name + "=" + v.label;
+      }
+      overrides.insert(overrides.end(), v.overrides.begin(), v.overrides.end());
+    }
+    if (run.label.empty()) run.label = "base";
+    run.scenario = LoadPoint(spec, overrides, run.label);
+    run.mass = StudyPlantAirframe(run.scenario).mass;
+    runs.push_back(std::move(run));
+    // next index (last axis fastest)
+    int a = static_cast<int>(spec.axes.size()) - 1;
+    while (a >= 0 && ++idx[a] == static_cast<int>(spec.axes[a].values.size())) idx[a--] = 0;
+    if (a < 0) break;
+  }
+  return runs;
+}
+
+namespace {
+
+FlyOptions SweepFlyOptions(const SweepSpec& spec, bool trace) {
+  FlyOptions o;
+  o.plant = spec.plant;
+  o.final_window = spec.final_window;
+  o.final_error = true;
+  o.trace_dt = trace ? spec.trace_dt : 0.0;
+  return o;
+}
+
+// Thread-safe progress counter.
+class ProgressCounter {
+ public:
+  ProgressCounter(int total, const SweepProgressFn& fn) : total_(total), fn_(fn) {}
+  void Add(int n = 1) {
+    if (!fn_) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    done_ += n;
+    fn_({done_, total_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_)
+                            .count()});
+  }
+  void SetTotal(int total) { total_ = total; }
+
+ private:
+  int total_, done_ = 0;
+  SweepProgressFn fn_;
+  std::mutex mu_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+std::vector<SweepRun> RunSweep(const SweepSpec& spec, int threads,
+                               const SweepProgressFn& progress) {
+  std::vector<SweepRun> runs = ExpandGrid(spec);
+  ProgressCounter counter(static_cast<int>(runs.size()), progress);
+  const FlyOptions o = SweepFlyOptions(spec, spec.figures);
+  ParallelFor(static_cast<int>(runs.size()), threads, [&](int i) {
+    runs[i].flight = Fly(runs[i].scenario, o);
+    counter.Add();
+  });
+  return runs;
+}
+
+double GridMass(double min, double resolution, long long i) {
+  return std::round((min + static_cast<double>(i) * resolution) * 1e9) / 1e9;
+}
+
+MassLimit BisectMassLimit(double min, double max, double resolution,
+                          const std::function<bool(double)>& tracks) {
+  MassLimit r;
+  const long long n = std::llround((max - min) / resolution);
+  auto probe = [&](long long i) {
+    const double m = GridMass(min, resolution, i);
+    const bool ok = tracks(m);
+    r.probed.push_back(m);
+    r.tracked.push_back(ok);
+    return ok;
+  };
+  if (!probe(0)) {
+    r.first_fail = GridMass(min, resolution, 0);
+    return r;
+  }
+  if (probe(n)) {
+    r.limit = GridMass(min, resolution, n);
+    return r;
+  }
+  long long lo = 0, hi = n;  // tracks at lo, fails at hi
+  while (hi - lo > 1) {
+    const long long mid = lo + (hi - lo) / 2;
+    if (probe(mid)) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  r.limit = GridMass(min, resolution, lo);
+  r.first_fail = GridMass(min, resolution, hi);
+  return r;
+}
+
+MassLimit ScanMassLimit(double min, double max, double resolution,
+                        const std::function<bool(double)>& tracks) {
+  MassLimit r;
+  const long long n = std::llround((max - min) / resolution);
+  for (long long i = 0; i <= n; ++i) {
+    const double m = GridMass(min, resolution, i);
+    const bool ok = tracks(m);
+    r.probed.push_back(m);
+    r.tracked.push_back(ok);
+    if (!ok) {
+      r.first_fail = m;
+      return r;
+    }
+    r.limit = m;
+  }
+  return r;
+}
+
+bool Tracks(const EnvelopeSpec& e, const Flight& f) {
+  if (!f.ok()) return false;
+  if (e.final_error > 0 && !(f.final_error <= e.final_error)) return false;
+  return true;
+}
+
+std::vector<EnvelopeRow> RunEnvelope(const SweepSpec& spec, int threads,
+                                     const SweepProgressFn& progress) {
+  // Combinations of the non-mass axes (the mass axis has the single base value).
+  std::vector<SweepRun> combos = ExpandGrid(spec);
+  std::vector<EnvelopeRow> rows(combos.size());
+  const EnvelopeSpec& e = spec.envelope;
+  const long long n = std::llround((e.max - e.min) / e.resolution);
+  const int per = 2 + static_cast<int>(std::ceil(std::log2(std::max<long long>(n, 1))));
+  ProgressCounter counter(static_cast<int>(combos.size()) * per, progress);
+  const FlyOptions o = SweepFlyOptions(spec, false);
+  // Check every combination loads at the extreme masses before anything flies.
+  for (const SweepRun& c : combos) {
+    for (double m : {e.min, e.max}) {
+      std::vector<std::string> ov = spec.base_overrides;
+      for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+        const auto& v = spec.axes[a].values[c.value_index[a]].overrides;
+        ov.insert(ov.end(), v.begin(), v.end());
+      }
+      ov.push_back("mass=" + Num17(m));
+      LoadPoint(spec, ov, c.label + " mass=" + G10(m));
+    }
+  }
+  ParallelFor(static_cast<int>(combos.size()), threads, [&](int ci) {
+    const SweepRun& c = combos[ci];
+    EnvelopeRow& row = rows[ci];
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      if (spec.axes[a].name != "mass") row.values.push_back(c.values[a]);
+    }
+    row.label = c.label == "base" ? "" : c.label;
+    std::vector<std::string> ov = spec.base_overrides;
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      const auto& v = spec.axes[a].values[c.value_index[a]].overrides;
+      ov.insert(ov.end(), v.begin(), v.end());
+    }
+    row.limit = BisectMassLimit(e.min, e.max, e.resolution, [&](double m) {
+      SweepRun probe = c;
+      std::vector<std::string> pov = ov;
+      pov.push_back("mass=" + Num17(m));
+      probe.scenario = LoadPoint(spec, pov, c.label + " mass=" + G10(m));
+      probe.mass = m;
+      probe.values[0] = G10(m);
+      probe.label = (row.label.empty() ? "" : row.label + " ") + "mass=" + G10(m);
+      probe.flight = Fly(probe.scenario, o);
+      const bool ok = Tracks(e, probe.flight);
+      row.probes.push_back(std::move(probe));
+      counter.Add();
+      return ok;
+    });
+  });
+  // Number the probes in a fixed order (combination-major, probing order).
+  int index = 0;
+  for (auto& row : rows) {
+    for (auto& p : row.probes) p.index = index++;
+  }
+  return rows;
+}
+
+std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
+  std::ostringstream os;
+  os << "run,label,mass,wind,controller,actuation,seed,status,status_time,status_reason,t_end";
+  for (int c = 0; c < kNumChannels; ++c) os << ",iae_" << ChannelName(c);
+  os << ",iae_total,chattering_T,chattering_tau_phi,chattering_tau_theta,chattering_tau_psi,"
+        "peak_rotor_speed,time_saturated,final_error\n";
+  for (const SweepRun& r : runs) {
+    const Flight& f = r.flight;
+    const Scenario& s = r.scenario;
+    const std::string wind = spec.axes[1].values.size() > 1 || spec.axes[1].values[0].label != "base"
+                                 ? r.values[1]
+                                 : WindColumn(s);
+    os << r.index << "," << CsvField(r.label) << "," << G10(r.mass) << "," << CsvField(wind)
+       << "," << CsvField(r.values[2]) << "," << ToString(s.actuation) << "," << s.seed << ","
+       << f.status << "," << (f.status_time >= 0 ? G10(f.status_time) : "") << ","
+       << CsvField(f.status_reason) << "," << G10(f.t_end);
+    for (int c = 0; c < kNumChannels; ++c) os << "," << G10(f.iae[c]);
+    os << "," << G10(f.iae_total());
+    for (int k = 0; k < 4; ++k) os << "," << G10(f.chattering[k]);
+    os << "," << G10(f.peak_rotor_speed) << "," << G10(f.time_saturated) << ","
+       << G10(f.final_error) << "\n";
+  }
+  return os.str();
+}
+
+namespace {
+
+nlohmann::json RunJson(const SweepSpec& spec, const SweepRun& r) {
+  nlohmann::json j;
+  j["run"] = r.index;
+  j["label"] = r.label;
+  nlohmann::json axes = nlohmann::json::object();
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) axes[spec.axes[a].name] = r.values[a];
+  j["axes"] = axes;
+  j["mass"] = r.mass;
+  j["controller"] = r.scenario.controller;
+  j["actuation"] = ToString(r.scenario.actuation);
+  j["seed"] = r.scenario.seed;
+  j["wind"] = WindColumn(r.scenario);
+  j["base"] = spec.base_file;
+  j["plant"] = ToString(spec.plant);
+  nlohmann::json m = FlightJson(r.flight);
+  m.erase("wall_time");  // tables must not depend on the machine or the thread count
+  j["metrics"] = m;
+  j["gains"] = r.scenario.gains.ToParamMap();
+  return j;
+}
+
+void WriteRunFiles(const std::string& dir, const SweepSpec& spec,
+                   const std::vector<SweepRun>& runs, std::vector<std::string>* files) {
+  const std::string csv = (fs::path(dir) / "runs.csv").string();
+  const std::string text = SweepCsv(spec, runs);
+  WriteFileAtomic(csv, [&](std::ostream& out) { out << text; });
+  files->push_back(csv);
+  const fs::path rdir = fs::path(dir) / "runs";
+  PrepareOutputDir(rdir.string());
+  // Files of an earlier sweep into the same folder would mix with these: remove NNNN.json.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(rdir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() >= 9 && name.substr(name.size() - 5) == ".json" &&
+        std::all_of(name.begin(), name.end() - 5, [](char c) { return c >= '0' && c <= '9'; })) {
+      fs::remove(entry.path(), ec);
+    }
+  }
+  for (const SweepRun& r : runs) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.json", r.index);
+    WriteJson((rdir / name).string(), RunJson(spec, r));
+  }
+  files->push_back(rdir.string() + "/NNNN.json (" + std::to_string(runs.size()) + " files)");
+}
+
+}  // namespace
+
+std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSpec& spec,
+                                           const std::vector<SweepRun>& runs) {
+  std::vector<std::string> files;
+  WriteRunFiles(dir, spec, runs, &files);
+
+  // Overlay figures: one set per combination of the non-overlay axes.
+  int overlay = -1;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (spec.overlay.empty() ? spec.axes[a].values.size() > 1 : spec.axes[a].name == spec.overlay) {
+      overlay = static_cast<int>(a);
+      break;
+    }
+  }
+  if (spec.figures && !runs.empty()) {
+    std::map<std::string, std::vector<const SweepRun*>> groups;
+    std::vector<std::string> order;
+    for (const SweepRun& r : runs) {
+      const std::string g = GroupName(spec, r, overlay, "_", "-");
+      if (!groups.count(g)) order.push_back(g);
+      groups[g].push_back(&r);
+    }
+    int written = 0;
+    const std::string what = overlay >= 0 ? spec.axes[overlay].name : std::string("run");
+    const std::string base = fs::path(spec.base_file).stem().string();
+    for (const std::string& g : order) {
+      if (written >= spec.max_figure_groups) break;
+      std::vector<OverlayCurve> curves;
+      for (const SweepRun* r : groups[g]) {
+        if (r->flight.trace.rows() < 2) continue;
+        std::string title = overlay >= 0 ? what + " = " + r->values[overlay] : r->label;
+        if (what == "mass") title += " kg";
+        if (!r->flight.ok()) title += " (" + r->flight.status + ")";
+        curves.push_back({title, &r->flight.trace});
+      }
+      if (curves.empty()) continue;
+      const std::string stem = "by_" + what + (g.empty() ? "" : "_" + Sanitize(g));
+      const std::string sub = g.empty() ? "" : " (" + GroupName(spec, *groups[g][0], overlay, ", ", " = ") + ")";
+      const std::string title = base + ": " + what + " overlay" + sub + ", " + ToString(spec.plant);
+      const std::string pos = (fs::path(dir) / (stem + "_position.png")).string();
+      WriteOverlayFigure(pos, "Position, " + title, curves, PositionPanels());
+      const std::string att = (fs::path(dir) / (stem + "_attitude.png")).string();
+      WriteOverlayFigure(att, "Attitude, " + title, curves, AttitudePanels());
+      const std::string p3 = (fs::path(dir) / (stem + "_path3d.png")).string();
+      WritePath3dFigure(p3, "3D path, " + title, curves);
+      files.insert(files.end(), {pos, att, p3});
+      ++written;
+    }
+  }
+  return files;
+}
+
+std::vector<std::string> WriteEnvelopeOutputs(const std::string& dir, const SweepSpec& spec,
+                                              const std::vector<EnvelopeRow>& rows) {
+  std::vector<std::string> files;
+  std::vector<SweepRun> probes;
+  for (const auto& row : rows) probes.insert(probes.end(), row.probes.begin(), row.probes.end());
+  WriteRunFiles(dir, spec, probes, &files);
+  const EnvelopeSpec& e = spec.envelope;
+
+  std::ostringstream csv, md;
+  csv << "wind,controller,actuation,seed,limit_kg,first_fail_kg,probes,thesis_kg\n";
+  md << "# Load envelope: " << fs::path(spec.base_file).stem().string() << ", "
+     << ToString(spec.plant) << " plant\n\n"
+     << "Largest mass (bisection on a " << G10(e.resolution) << " kg grid in [" << G10(e.min)
+     << ", " << G10(e.max) << "] kg) whose flight ends `ok` with max |p - p_des| <= "
+     << G10(e.final_error) << " m over the last " << G10(100 * spec.final_window)
+     << " % of the run. Thesis: BSMC 18 kg (12 kg under the largest wind), SMC 10 kg, "
+        "BSC 13 kg (§5.4, §6.1).\n\n"
+     << "| wind | controller | actuation | seed | limit [kg] | first failing [kg] | thesis [kg] | "
+        "failure above the limit |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    // row.values: wind, controller, actuation, seed (the non-mass axes, in order)
+    const std::string& wind = row.values[0];
+    const std::string& ctrl = row.values[1];
+    const std::string limit = std::isnan(row.limit.limit) ? "none" : G10(row.limit.limit);
+    const std::string fail =
+        std::isnan(row.limit.first_fail) ? "> " + G10(e.max) : G10(row.limit.first_fail);
+    const std::string law = row.probes.empty() ? ctrl : row.probes[0].scenario.controller;
+    const std::string thesis = ThesisLoadClaim(law, wind);
+    csv << CsvField(wind) << "," << CsvField(ctrl) << "," << row.values[2] << "," << row.values[3]
+        << "," << (std::isnan(row.limit.limit) ? "" : G10(row.limit.limit)) << ","
+        << (std::isnan(row.limit.first_fail) ? "" : G10(row.limit.first_fail)) << ","
+        << row.probes.size() << "," << thesis << "\n";
+    std::string why;
+    for (const auto& p : row.probes) {
+      if (!std::isnan(row.limit.first_fail) && std::abs(p.mass - row.limit.first_fail) < 1e-9) {
+        const Flight& f = p.flight;
+        why = f.ok() ? "final error " + FormatFixed(f.final_error, 3) + " m"
+                     : f.status + " at " + FormatFixed(f.status_time, 2) + " s (" +
+                           f.status_reason + ")";
+      }
+    }
+    md << "| " << wind << " | " << ctrl << " | " << row.values[2] << " | " << row.values[3]
+       << " | " << limit << " | " << fail << " | " << (thesis.empty() ? "-" : thesis) << " | "
+       << why << " |\n";
+  }
+  const std::string cpath = (fs::path(dir) / "envelope.csv").string();
+  const std::string ctext = csv.str();
+  WriteFileAtomic(cpath, [&](std::ostream& out) { out << ctext; });
+  files.push_back(cpath);
+  const std::string mpath = (fs::path(dir) / "envelope.md").string();
+  const std::string mtext = md.str();
+  WriteFileAtomic(mpath, [&](std::ostream& out) { out << mtext; });
+  files.push_back(mpath);
+  return files;
+}
+
+}  // namespace quadsim

@@ -1,0 +1,45 @@
+// The controller interface shared by BSMC, SMC and BSC (thesis chapter 4, SPEC §5).
+#ifndef QUADSIM_CONTROLLER_CONTROLLER_H_
+#define QUADSIM_CONTROLLER_CONTROLLER_H_
+
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "controller/vehicle/airframe.h"
+#include "controller/vehicle/state.h"
+#include "controller/trajectory/trajectory.h"
+
+namespace quadsim {
+
+// Output of one controller evaluation.
+struct ControlOutput {
+  bool valid = false;           // false: non-finite input or T <= 0 where it divides
+  double thrust = 0.0;          // N, after the (4.53) clamp
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();      // N m, tau_phi, tau_theta, tau_psi (clamped)
+  Eigen::Vector3d euler_des = Eigen::Vector3d::Zero();   // rad, phi_des, theta_des, psi_des
+  Eigen::Vector3d sliding = Eigen::Vector3d::Zero();     // delta_x, delta_y, delta_z (diagnostics)
+  Eigen::Vector3d sliding_att = Eigen::Vector3d::Zero(); // delta_phi, delta_theta, delta_psi
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  // "bsmc", "smc" or "bsc".
+  virtual std::string Name() const = 0;
+  // Clears internal state (differentiators) for a new flight.
+  virtual void Reset() = 0;
+  // Evaluates the law at time t [s] for state x, reference r and rotor speeds omega [rad/s]
+  // (for the gyroscopic term). Does not change internal state: it is called at every
+  // integrator stage.
+  virtual ControlOutput Compute(double t, const State& x, const Reference& r,
+                                const Eigen::Vector4d& omega) const = 0;
+  // Advances internal state (desired-angle differentiators) once per integration step, with
+  // the state at the start of the step that begins at time t.
+  virtual void CommitStep(double t, const State& x, const Reference& r,
+                          const Eigen::Vector4d& omega) = 0;
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_CONTROLLER_CONTROLLER_H_

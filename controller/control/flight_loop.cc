@@ -1,0 +1,76 @@
+#include "controller/control/flight_loop.h"
+
+#include <cmath>
+
+#include "controller/control/cascade_controller.h"
+#include "controller/trajectory/trajectories.h"
+
+namespace quadsim {
+
+FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
+                       std::unique_ptr<Trajectory> trajectory, const Airframe& airframe,
+                       const ActuationConfig& actuation)
+    : controller_(std::move(controller)), trajectory_(std::move(trajectory)), airframe_(airframe),
+      actuation_(actuation), allocation_(airframe.Allocation()) {}
+
+std::unique_ptr<FlightLoop> FlightLoop::Create(const FlightLoopConfig& config,
+                                               std::string* error) {
+  std::unique_ptr<Controller> controller =
+      MakeController(config.controller, config.airframe, config.gains, error);
+  if (!controller) return nullptr;
+  std::unique_ptr<Trajectory> trajectory =
+      MakeTrajectory(config.trajectory, config.trajectory_params, error);
+  if (!trajectory) return nullptr;
+  if (!(config.actuation.k_omega >= 0.0) || !std::isfinite(config.actuation.k_omega)) {
+    *error = "actuation: k_omega must be finite and >= 0";
+    return nullptr;
+  }
+  return std::make_unique<FlightLoop>(std::move(controller), std::move(trajectory),
+                                      config.airframe, config.actuation);
+}
+
+void FlightLoop::Reset() { controller_->Reset(); }
+
+ActuatorCommand FlightLoop::Compute(double t, const State& x, const Eigen::Vector4d& omega,
+                                    FlightLog* log) const {
+  const Reference ref = trajectory_->At(t);
+  const ControlOutput out = controller_->Compute(t, x, ref, omega);
+  // the controller never returns non-finite values; guard anyway (never NaN to the plant)
+  const double thrust = std::isfinite(out.thrust) ? out.thrust : 0.0;
+  const Eigen::Vector3d torque = out.torque.allFinite() ? out.torque : Eigen::Vector3d::Zero();
+  const Eigen::Vector4d squares =
+      allocation_ * Eigen::Vector4d(thrust, torque.x(), torque.y(), torque.z());
+  ActuatorCommand cmd;
+  Eigen::Vector4d feasible;
+  if (actuation_.mode == ActuationMode::kIdeal) {
+    feasible = squares.cwiseMax(0.0).cwiseMin(airframe_.omega_max * airframe_.omega_max);
+    cmd.u = squares;
+  } else {
+    feasible = FeasibleSquares(airframe_, allocation_, thrust, torque, actuation_.allocation);
+    const Eigen::Vector4d omega_des = feasible.cwiseSqrt();
+    for (int i = 0; i < 4; ++i) {
+      const double w = std::isfinite(omega[i]) ? omega[i] : 0.0;
+      cmd.u[i] = MotorVoltage(airframe_, actuation_.k_omega, omega_des[i], w);
+    }
+  }
+  if (log != nullptr) {
+    log->t = t;
+    log->ref = ref;
+    log->euler_des = out.euler_des;
+    log->thrust = thrust;
+    log->torque = torque;
+    log->squares = squares;
+    log->omega_des = feasible.cwiseSqrt();
+    log->u = cmd.u;
+    log->valid = out.valid;
+    log->sliding = out.sliding;
+    log->sliding_att = out.sliding_att;
+  }
+  return cmd;
+}
+
+void FlightLoop::CommitStep(double t, const State& x, const Eigen::Vector4d& omega) {
+  controller_->CommitStep(t, x, trajectory_->At(t), omega);
+}
+
+}  // namespace quadsim

@@ -1,0 +1,119 @@
+// The closed loop, without the plant: reference -> controller -> (T, tau) -> allocation ->
+// actuator command. The MuJoCo control callback and the analytic simulation both drive it the
+// same way, so the two plants see identical control.
+//
+// Calling contract (both runners follow it exactly):
+//
+//   loop.Reset();
+//   for k = 0, 1, 2, ...:            // t_k = k * dt
+//     x_k, omega_k = plant state at the START of step k
+//     loop.CommitStep(t_k, x_k, omega_k);   // ONCE per step, BEFORE the step is integrated
+//     integrate the step [t_k, t_k + dt]; at EVERY integrator stage (t_s, x_s, omega_s):
+//       u_s = loop.Compute(t_s, x_s, omega_s, &log_s);
+//
+// CommitStep advances the controller's memory (the desired-angle differentiator) with the state
+// at the start of the step, so every stage of step k uses the derivatives committed at t_k.
+// Compute is const and may be called any number of times (it is also safe to call it from
+// several threads on one loop, as long as CommitStep/Reset are not running concurrently).
+// The log of the first stage of step k (t_s = t_k, x_s = x_k) is what a runner records as the
+// sample at t_k. In MuJoCo: before each mj_step read (x_k, omega_k) from mjData, call
+// CommitStep(d->time, x_k, omega_k), then mj_step; mjcb_control calls Compute at each stage.
+#ifndef QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
+#define QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "controller/vehicle/airframe.h"
+#include "controller/vehicle/allocation.h"
+#include "controller/vehicle/analytic_plant.h"
+#include "controller/control/controller.h"
+#include "controller/vehicle/state.h"
+#include "controller/trajectory/trajectory.h"
+
+namespace quadsim {
+
+// Flat string parameters (from a flat YAML map or `--set key=value`).
+using ParamMap = std::map<std::string, std::string>;
+
+// Everything one evaluation of the loop produced (for the time series and the metrics).
+struct FlightLog {
+  double t = 0.0;                                          // s
+  Reference ref;                                           // p/v/a/psi of the reference
+  Eigen::Vector3d euler_des = Eigen::Vector3d::Zero();     // rad, phi_des, theta_des, psi_des
+  double thrust = 0.0;                                     // N, after the (4.53) clamp
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();        // N m, after the (4.53) clamp
+  Eigen::Vector4d squares = Eigen::Vector4d::Zero();       // rad^2/s^2, s_i = M^-1 [T, tau]
+  Eigen::Vector4d omega_des = Eigen::Vector4d::Zero();     // rad/s, sqrt of the feasible s_i
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();             // the ActuatorCommand (rad^2/s^2 or V)
+  bool valid = false;                                      // controller output valid
+  Eigen::Vector3d sliding = Eigen::Vector3d::Zero();       // delta_x, delta_y, delta_z
+  Eigen::Vector3d sliding_att = Eigen::Vector3d::Zero();   // delta_phi, delta_theta, delta_psi
+};
+
+// One recorded sample: the state at the start of step k and the log of its first stage.
+struct FlightSample {
+  double t = 0.0;                                  // s
+  State x;                                         // plant state at t
+  Eigen::Vector4d omega = Eigen::Vector4d::Zero(); // rad/s, rotor speeds at t
+  FlightLog log;                                   // first-stage evaluation at (t, x)
+};
+
+// What a FlightLoop is built from (see FlightLoop::Create).
+struct FlightLoopConfig {
+  std::string controller = "bsmc";  // bsmc | smc | bsc
+  // Gain and option overrides by name (Gains::Names() of the controller; see controller/control/gains.h).
+  // Unset gains keep the controller's defaults (for bsmc: thesis Table 5-2).
+  ParamMap gains;
+  std::string trajectory = "setpoint";  // setpoint | circle | eight | helix | waypoints
+  ParamMap trajectory_params;           // see controller/trajectory/trajectories.h
+  // The airframe the CONTROLLER believes (mass told, inertia, K_T, ...). The plant may differ.
+  Airframe airframe = Airframe::Thesis();
+  ActuationConfig actuation;
+};
+
+class FlightLoop {
+ public:
+  // Takes ownership. `airframe` is the model the controller believes (it must be the one the
+  // controller was built with); actuation.mode must match the plant's mode.
+  FlightLoop(std::unique_ptr<Controller> controller, std::unique_ptr<Trajectory> trajectory,
+             const Airframe& airframe, const ActuationConfig& actuation);
+
+  // Builds controller and trajectory by name. Returns null and sets *error (naming the
+  // parameter and what is wrong) on bad configuration.
+  static std::unique_ptr<FlightLoop> Create(const FlightLoopConfig& config, std::string* error);
+
+  // Clears the controller's memory for a new flight.
+  void Reset();
+
+  // One evaluation at an integrator stage: time t [s], state x, rotor speeds omega [rad/s].
+  // No state change. Fills *log when non-null. Never returns non-finite values: on invalid
+  // controller output (log->valid == false) the command is the controller's finite fallback.
+  //  ideal: u_i = s_i (signed, unclipped), rad^2/s^2.
+  //  bldc:  u_i = MotorVoltage(Omega_des_i, omega_i) in [0, V_max], V.
+  ActuatorCommand Compute(double t, const State& x, const Eigen::Vector4d& omega,
+                          FlightLog* log) const;
+
+  // Once per step, before the step starting at t [s] is integrated, with the state at t.
+  void CommitStep(double t, const State& x, const Eigen::Vector4d& omega);
+
+  const Controller& controller() const { return *controller_; }
+  Controller* mutable_controller() { return controller_.get(); }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const Airframe& airframe() const { return airframe_; }
+  const ActuationConfig& actuation() const { return actuation_; }
+
+ private:
+  std::unique_ptr<Controller> controller_;
+  std::unique_ptr<Trajectory> trajectory_;
+  Airframe airframe_;
+  ActuationConfig actuation_;
+  Eigen::Matrix4d allocation_;  // airframe_.Allocation(), inverted once (3.39)
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_CONTROLLER_FLIGHT_LOOP_H_

@@ -1,0 +1,67 @@
+// The analytic quadrotor plant: (3.40) with the gyroscopic torque (3.26), the disturbance
+// accelerations D of (3.40), and in bldc mode the motor dynamics (3.42). Independent of MuJoCo;
+// tests fly the MuJoCo plant next to it.
+#ifndef QUADSIM_CONTROLLER_ANALYTIC_PLANT_H_
+#define QUADSIM_CONTROLLER_ANALYTIC_PLANT_H_
+
+#include <functional>
+
+#include <Eigen/Dense>
+
+#include "controller/vehicle/airframe.h"
+#include "controller/vehicle/state.h"
+#include "controller/wind/wind.h"
+
+namespace quadsim {
+
+// What the controller hands the plant, per rotor.
+//  ideal mode: u_i = s_i = Omega_i^2 [rad^2/s^2], applied as thrust K_T*s_i (may be negative);
+//  bldc mode:  u_i = motor voltage [V], clamped to [0, V_max].
+struct ActuatorCommand {
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();
+};
+
+struct PlantState {
+  State body;
+  // rad/s. bldc: the motor state. ideal: sqrt(max(s_i, 0)) of the last command (for Omega_r
+  // and the logs; not integrated).
+  Eigen::Vector4d omega = Eigen::Vector4d::Zero();
+};
+
+using Vector16d = Eigen::Matrix<double, 16, 1>;
+
+class AnalyticPlant {
+ public:
+  // The disturbance may be null (no wind); it must outlive the plant.
+  explicit AnalyticPlant(const Airframe& airframe, const Disturbance* disturbance = nullptr);
+
+  // Rotor speeds [rad/s] and signed squares s_i [rad^2/s^2] that a command produces in the
+  // current mode. In bldc mode the speeds are the state's; in ideal mode they follow u.
+  Eigen::Vector4d RotorSpeeds(const PlantState& x, const ActuatorCommand& cmd) const;
+  Eigen::Vector4d RotorSquares(const PlantState& x, const ActuatorCommand& cmd) const;
+
+  // Collective thrust [N] and body torque [N m] the rotors produce: Mixer * s.
+  Eigen::Vector4d Wrench(const PlantState& x, const ActuatorCommand& cmd) const;
+
+  // Time derivative of [p_W, v_W, w_B, euler, omega] (16 entries, that order) at time t.
+  Vector16d Derivative(double t, const PlantState& x, const ActuatorCommand& cmd) const;
+
+  // One classic RK4 step of size dt with the command evaluated at each stage.
+  using CommandFn = std::function<ActuatorCommand(double t, const PlantState& x)>;
+  void StepRK4(double t, double dt, const CommandFn& command, PlantState* x) const;
+  // One RK4 step with the command held over the step.
+  void StepRK4(double t, double dt, const ActuatorCommand& cmd, PlantState* x) const;
+
+  const Airframe& airframe() const { return airframe_; }
+
+ private:
+  static Vector16d Pack(const PlantState& x);
+  static PlantState Unpack(const Vector16d& v);
+
+  Airframe airframe_;
+  const Disturbance* disturbance_;
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_CONTROLLER_ANALYTIC_PLANT_H_

@@ -1,0 +1,255 @@
+// `quadsim run` as a user and a script see it (SPEC §8): the built binary is run as a child
+// process. Bad input exits 2 naming file, line and key, and leaves no output; short flights
+// write timeseries.csv / metrics.json with the contract's columns and fields and the figures at
+// their documented pixel sizes; a diverging flight is a result (exit 0), not a crash; the same
+// scenario twice gives the same metrics.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/io/scenario.h"
+#include "tests/apps/test_util.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(QUADSIM_BINARY_DIR) + "/apps/quadsim";
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `quadsim ARGS` (arguments already shell-quoted), stdout and stderr captured together.
+Result Quadsim(const std::string& args) {
+  Result r;
+  const std::string cmd = "'" + kBinary + "' " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Q(const std::string& s) { return "'" + s + "'"; }
+
+// A temp folder per test (tests/apps/test_util.h), named after this binary.
+class TempDir : public testing_util::TempDir {
+ public:
+  TempDir() : testing_util::TempDir("quadsim_test_cli") {}
+};
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian), {0, 0} if not a PNG.
+std::pair<int, int> PngSize(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[24] = {0};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || !std::equal(sig, sig + 8, h)) return {0, 0};
+  auto be = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
+  return {be(16), be(20)};
+}
+
+// Files in a folder (names), or empty if absent.
+std::vector<std::string> Listing(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  return out;
+}
+
+// A 1.5 s flight of the shipped set point scenario (no video): fast, and past the first
+// transients. Each test gets its own output folder.
+const std::string kSetpoint = ScenarioDir() + "/setpoint.yaml";
+
+TEST(Cli, ShortRunWritesTheSpecContract) {
+  TempDir tmp;
+  const std::string out = tmp.Path("out");
+  const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video --out " + Q(out) +
+                           " --set duration=1.5 --set mass=2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Not a terminal: no progress or summary on stderr, and no libx264/libav chatter.
+  EXPECT_EQ(r.output, "");
+
+  // timeseries.csv: the SPEC §8 columns, 1 kHz rows by default (dt 1e-3): 1501 rows.
+  std::ifstream csv(out + "/timeseries.csv");
+  ASSERT_TRUE(csv.good());
+  std::string header;
+  std::getline(csv, header);
+  std::vector<std::string> cols;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  for (const char* c : {"t", "x", "y", "z", "phi", "theta", "psi", "x_des", "y_des", "z_des",
+                        "phi_des", "theta_des", "psi_des", "T", "tau_phi", "tau_theta",
+                        "tau_psi", "w1", "w2", "w3", "w4"}) {
+    EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << "column " << c;
+  }
+  int rows = 0;
+  std::string line, last;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 1501);
+  EXPECT_EQ(last.substr(0, last.find(',')), "1.5");
+
+  // metrics.json: SPEC §8 fields; the overrides took effect.
+  const nlohmann::json m = ReadJson(out + "/metrics.json");
+  EXPECT_EQ(m["status"], "ok");
+  for (const char* ch : {"x", "y", "z", "phi", "theta", "psi"}) {
+    ASSERT_TRUE(m["iae"].contains(ch)) << ch;
+    EXPECT_TRUE(m["iae"][ch].is_number()) << ch;
+  }
+  for (const char* k : {"rise_time", "settling_time", "overshoot"}) {
+    EXPECT_TRUE(m.contains(k) && m[k].is_object()) << k;
+  }
+  EXPECT_DOUBLE_EQ(m["t_end"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(m["mass"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(m["scenario"]["duration"].get<double>(), 1.5);
+
+  // Figures (documented sizes: 1200x900 time plots, 1000x900 3D path); no wind figure without
+  // wind; no video with --no-video; no temporary files left.
+  for (const char* f : {"position.png", "attitude.png", "controls.png", "rotors.png"}) {
+    EXPECT_EQ(PngSize(out + "/" + f), std::make_pair(1200, 900)) << f;
+  }
+  EXPECT_EQ(PngSize(out + "/path3d.png"), std::make_pair(1000, 900));
+  EXPECT_FALSE(fs::exists(out + "/wind.png"));
+  EXPECT_FALSE(fs::exists(out + "/video.mp4"));
+  for (const auto& f : Listing(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f;
+}
+
+TEST(Cli, WindRunHasAWindFigureAndLogRateDecimatesRows) {
+  TempDir tmp;
+  const std::string out = tmp.Path("out");
+  const Result r = Quadsim("run " + Q(ScenarioDir() + "/wind.yaml") + " --no-video --out " +
+                           Q(out) + " --set duration=1 --set log.rate=100");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(PngSize(out + "/wind.png"), std::make_pair(1200, 900));
+  std::ifstream csv(out + "/timeseries.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 101);  // header + t = 0, 0.01, ..., 1.00
+}
+
+struct BadRun {
+  const char* name;
+  const char* yaml;   // scenario text ("" = use the shipped set point)
+  const char* extra;  // extra arguments
+  const char* where;  // ":LINE:" or ": --set ..."
+  const char* key;
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadRun> {};
+
+// Every documented bad input: exit 2, a message naming the file, where and the key, and no
+// output folder.
+TEST_P(CliBadInput, ExitsTwoNamingFileLineAndKeyAndWritesNothing) {
+  const BadRun& c = GetParam();
+  TempDir tmp;
+  const std::string file = std::string(c.yaml).empty() ? kSetpoint : tmp.Write("bad.yaml", c.yaml);
+  const std::string out = tmp.Path("out");
+  const Result r =
+      Quadsim("run " + Q(file) + " --no-video --out " + Q(out) + " " + std::string(c.extra));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(c.where), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::string("key '") + c.key + "'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "output folder left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadRun{"unknown_key", "duration: 1\nspeed: 3\n", "", ":2:", "speed"},
+        BadRun{"wrong_type", "duration: 1\nvideo: {fps: fast}\n", "", ":2:", "video.fps"},
+        BadRun{"out_of_range", "dt: 1\n", "", ":1:", "dt"},
+        BadRun{"missing_model", "model: missing.xml\n", "", ":1:", "model"},
+        BadRun{"missing_gains", "duration: 1\n\ngains: missing_gains.yaml\n", "", ":3:", "gains"},
+        BadRun{"bad_set", "", "--set mass=heavy", ": --set mass=heavy", "mass"},
+        BadRun{"bad_set_key", "", "--set nosuchkey=1", ": --set nosuchkey=1", "nosuchkey"}),
+    [](const ::testing::TestParamInfo<BadRun>& i) { return std::string(i.param.name); });
+
+TEST(Cli, UnwritableOutputFolderExitsTwoAndWritesNothing) {
+  TempDir tmp;
+  // A regular file where a folder is needed: creating out/ under it fails even as root (a
+  // chmod'ed folder would not stop root).
+  const std::string blocker = tmp.Write("blocker", "not a folder\n");
+  for (const std::string& out : {blocker + "/out", blocker}) {
+    const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video --out " + Q(out) +
+                             " --set duration=0.5");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(kSetpoint), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("key '--out'"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(Listing(tmp.Path("")), std::vector<std::string>{"blocker"});
+}
+
+TEST(Cli, MissingScenarioFileExitsTwo) {
+  TempDir tmp;
+  const Result r = Quadsim("run " + Q(tmp.Path("none.yaml")) + " --no-video --out " +
+                           Q(tmp.Path("out")));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(tmp.Path("none.yaml")), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.Path("out")));
+}
+
+// An airframe far beyond its thrust limit (Ω_max gives 19.2 kg, SPEC §6) cannot fly: the run
+// finishes (exit 0) and reports the flight status with its time, it does not crash the program.
+TEST(Cli, DivergingFlightIsAResultNotACrash) {
+  TempDir tmp;
+  const std::string out = tmp.Path("out");
+  const Result r = Quadsim("run " + Q(ScenarioDir() + "/circle.yaml") + " --no-video --out " +
+                           Q(out) + " --set duration=4 --set mass=200");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = ReadJson(out + "/metrics.json");
+  const std::string status = m["status"];
+  EXPECT_TRUE(status == "diverged" || status == "crashed") << status;
+  ASSERT_TRUE(m["status_time"].is_number());
+  EXPECT_GE(m["status_time"].get<double>(), 0.0);
+  EXPECT_LE(m["status_time"].get<double>(), 4.0);
+}
+
+// Same scenario, two processes: identical metrics (wall-clock fields aside), bit for bit.
+TEST(Cli, SameScenarioTwiceGivesIdenticalMetrics) {
+  TempDir tmp;
+  nlohmann::json m[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = tmp.Path("out" + std::to_string(i));
+    const Result r = Quadsim("run " + Q(ScenarioDir() + "/wind.yaml") + " --no-video --out " +
+                             Q(out) + " --set duration=1.5 --set figures.enabled=false");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    m[i] = ReadJson(out + "/metrics.json");
+    m[i].erase("wall_time");
+    m[i].erase("real_time_factor");
+    m[i].erase("setup_time");
+  }
+  EXPECT_EQ(m[0].dump(), m[1].dump());
+  std::ifstream a(tmp.Path("out0/timeseries.csv")), b(tmp.Path("out1/timeseries.csv"));
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+}  // namespace
+}  // namespace quadsim
