@@ -1,4 +1,4 @@
-<!-- quadsim quadrotor, thesis Table 5-1, plus configuration (SPEC 3).
+<!-- quadsim quadrotor, thesis Table 5-1, plus configuration (docs/physics.md).
      Rotor 1 at (+l,0,0) (front, red marker), 2 at (0,-l,0), 3 at (-l,0,0), 4 at (0,+l,0), l = 0.5 m.
      Parameters: see models/README.md (units, sources). Every quadsim_* numeric below is optional;
      when absent quadsim uses the Table 5-1 default. The rotor gear's yaw entry only gives the spin
@@ -11,7 +11,7 @@
   <include file="scene.xml"/>
 
   <custom>
-    <numeric name="quadsim_mode" data="0"/>                  <!-- 0 ideal, 1 bldc (SPEC 4) -->
+    <numeric name="quadsim_mode" data="0"/>                  <!-- 0 ideal, 1 bldc (docs/actuation.md) -->
     <numeric name="quadsim_k_t" data="2.9842e-5"/>           <!-- N/(rad/s)^2, Table 5-1 -->
     <numeric name="quadsim_k_d" data="3.232e-7"/>            <!-- N m/(rad/s)^2, Table 5-1 -->
     <numeric name="quadsim_j_r" data="2.8385e-5"/>           <!-- kg m^2, Table 5-1 -->

@@ -11,7 +11,7 @@
   <include file="scene.xml"/>
 
   <custom>
-    <numeric name="quadsim_mode" data="0"/>                  <!-- 0 ideal, 1 bldc (SPEC 4) -->
+    <numeric name="quadsim_mode" data="0"/>                  <!-- 0 ideal, 1 bldc (docs/actuation.md) -->
     <numeric name="quadsim_k_t" data="2.9842e-5"/>           <!-- N/(rad/s)^2, Table 5-1 -->
     <numeric name="quadsim_k_d" data="3.232e-7"/>            <!-- N m/(rad/s)^2, Table 5-1 -->
     <numeric name="quadsim_j_r" data="2.8385e-5"/>           <!-- kg m^2, Table 5-1 -->

@@ -10,7 +10,7 @@
 //   }
 // declare it below and append it to kCommands in apps/cli/main.cc.
 //
-// Exit status convention (SPEC §8): 0 finished, 2 bad input, 1 internal error. A callback may
+// Exit status convention (docs/contracts.md): 0 finished, 2 bad input, 1 internal error. A callback may
 // also throw ScenarioError (-> 2) or any std::exception (-> 1); main prints the message.
 #ifndef QUADSIM_APPS_CLI_H_
 #define QUADSIM_APPS_CLI_H_

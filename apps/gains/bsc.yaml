@@ -1,4 +1,4 @@
-# BSC baseline (SPEC §5): classic backstepping, no switching term. e2 = e_dot + c1 e; commanded
+# BSC baseline (docs/control.md): classic backstepping, no switching term. e2 = e_dot + c1 e; commanded
 # acceleration = ref_ddot - c1 e_dot - e - c2 e2. Hand-set (not tuned) so that it flies the thesis
 # circle at 1.5 kg on the analytic plant (tests/test_controller_baselines.cc). c1, c2 in 1/s.
 controller: bsc

@@ -1,7 +1,7 @@
-# SMC baseline (SPEC §5): s = e_dot + lambda e; commanded acceleration = ref_ddot - lambda e_dot
+# SMC baseline (docs/control.md): s = e_dot + lambda e; commanded acceleration = ref_ddot - lambda e_dot
 # - k sw(s). Hand-set (not tuned) so that it flies the thesis circle at 1.5 kg on the analytic
 # plant (tests/test_controller_baselines.cc). lambda in 1/s; k in m/s^2 (x, y, z) or rad/s^2.
-# A pure sign in the position loops runs away in a fixed-step simulation (SPEC §5), so x, y, z use
+# A pure sign in the position loops runs away in a fixed-step simulation (docs/control.md), so x, y, z use
 # a thin boundary layer; the attitude loops keep sign and chatter, as the thesis reports.
 controller: smc
 lambda_phi: 20

@@ -1,5 +1,5 @@
 # BSMC gains of the thesis, Table 5-2 (PSO-tuned, bounds [0, 100]), with the switching functions
-# under which SPEC §6 reproduces chapter 5: sat(delta/0.1) in x, y, z and sign in phi, theta, psi.
+# under which docs/reproduction.md reproduces chapter 5: sat(delta/0.1) in x, y, z and sign in phi, theta, psi.
 # Flat "key: value" (controller/control/gains.h lists every key). Units: c, k, h in 1/s; mu in the unit of
 # the sliding variable per second (m/s^2 for x, y, z; rad/s^2 for the angles).
 controller: bsmc

@@ -1,4 +1,4 @@
-// Output files of a run (SPEC §8): timeseries.csv, metrics.json and PNG figures (gnuplot,
+// Output files of a run (docs/contracts.md): timeseries.csv, metrics.json and PNG figures (gnuplot,
 // pngcairo). Every file is written to a temporary name in the same folder and renamed when
 // complete, so a reader never sees a half-written file.
 #ifndef QUADSIM_APPS_OUTPUTS_H_

@@ -83,7 +83,7 @@ struct RenderOptions {
   // sqrt(thrust / hover thrust) so a stopped rotor stops) and a curved arrow showing that
   // direction in still frames. Spin direction: counter-clockwise about the site's +z axis when the
   // actuator's yaw gear (gear[5]) is positive, i.e. the sign of the rotor in the gyroscopic sum
-  // Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (SPEC 3).
+  // Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (docs/physics.md).
   bool rotor_decor = true;
   double prop_rev_per_s = 1.5;
 };

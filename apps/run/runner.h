@@ -22,7 +22,7 @@ namespace quadsim {
 
 // The logged time series, row-major: rows() rows of columns.size() values.
 struct TimeSeries {
-  std::vector<std::string> columns;  // SPEC §8 names: t, x, y, z, phi, ..., w1..w4, ...
+  std::vector<std::string> columns;  // docs/contracts.md names: t, x, y, z, phi, ..., w1..w4, ...
   std::vector<double> data;          // row-major
   std::size_t rows() const { return columns.empty() ? 0 : data.size() / columns.size(); }
   // Column index by name, or -1.
@@ -55,7 +55,7 @@ struct RunOptions {
 using Channels = Eigen::Matrix<double, 6, 1>;
 
 struct RunResult {
-  std::string status = "ok";  // ok | diverged | crashed (SPEC §7); "error" if the run failed
+  std::string status = "ok";  // ok | diverged | crashed (docs/metrics.md); "error" if the run failed
   double status_time = -1.0;  // s, when the status was set (-1 for ok)
   std::string error;          // internal error message when status == "error"
   double t_end = 0.0;         // s, simulated time reached
@@ -67,7 +67,7 @@ struct RunResult {
                                   // controller and video set-up, before the first step
   double real_time_factor = 0.0;  // simulated s per wall s of the flight (wall - setup)
   int frames = 0;                 // video frames written
-  // The full metrics.json content (SPEC §8), including the scenario echo.
+  // The full metrics.json content (docs/contracts.md), including the scenario echo.
   nlohmann::json metrics;
   TimeSeries timeseries;  // empty when !keep_timeseries
 };

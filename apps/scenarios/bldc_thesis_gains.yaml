@@ -1,4 +1,4 @@
-# The thesis circle in bldc mode (SPEC §4): the rotors follow the BLDC motor ODE (3.42) with
+# The thesis circle in bldc mode (docs/actuation.md): the rotors follow the BLDC motor ODE (3.42) with
 # speed and voltage limits, driven by the motor speed loop, and the thesis's Table 5-2 gains
 # (tuned for ideal actuation). What happens is a result: see metrics.json status and the
 # README's bldc note; the thesis never flew its gains through its motor model.

@@ -1,4 +1,4 @@
-# The thesis circle with the backstepping baseline (thesis §5.5, SPEC §5), gains from
+# The thesis circle with the backstepping baseline (thesis §5.5, docs/control.md), gains from
 # apps/gains/bsc.yaml.
 description: "Circle with the backstepping (BSC) baseline"
 controller: bsc

@@ -1,5 +1,5 @@
 # Thesis §5.3.2: circle X = 0.5 cos(pi t/20), Y = 0.5 sin(pi t/20) + 0.5, Z = 3 at m = 1.5 kg,
-# 50 s, under SPEC §6 (ideal, psi0 = 0.5 rad, sign attitude, sat(delta/0.1) x/y/z, RK4 1e-3 s).
+# 50 s, under docs/reproduction.md (ideal, psi0 = 0.5 rad, sign attitude, sat(delta/0.1) x/y/z, RK4 1e-3 s).
 description: "Thesis 5.3.2: circle of radius 0.5 m at 3 m height, 40 s period"
 controller: bsmc
 trajectory: {type: circle, cx: 0, cy: 0.5, radius: 0.5, period: 40, z: 3}

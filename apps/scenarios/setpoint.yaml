@@ -1,4 +1,4 @@
-# Thesis §5.3.1: set point (2, 2, 4) m at m = 1.5 kg, under SPEC §6 (ideal actuation,
+# Thesis §5.3.1: set point (2, 2, 4) m at m = 1.5 kg, under docs/reproduction.md (ideal actuation,
 # psi0 = 0.5 rad, sign in the attitude loop, sat(delta/0.1) in x, y, z, RK4 at dt = 1e-3 s, 20 s).
 description: "Thesis 5.3.1: hover at the set point (2, 2, 4) m"
 controller: bsmc

@@ -1,4 +1,4 @@
-# The thesis circle with the sliding-mode baseline (thesis §5.5, SPEC §5), hand-set gains from
+# The thesis circle with the sliding-mode baseline (thesis §5.5, docs/control.md), hand-set gains from
 # apps/gains/smc.yaml (sign in the attitude loops: its chattering shows in controls.png).
 description: "Circle with the SMC baseline"
 controller: smc

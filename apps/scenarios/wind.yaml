@@ -1,4 +1,4 @@
-# The thesis circle (5.3.2) at 1.5 kg under the thesis gust, largest level (Fig. 5.21, SPEC §6):
+# The thesis circle (5.3.2) at 1.5 kg under the thesis gust, largest level (Fig. 5.21, docs/reproduction.md):
 # D = A sin(0.1 t) per axis with |D_x| <= 2, |D_y| <= 3, |D_z| <= 5 m/s^2.
 # Other levels: --set wind.amplitude=[0.5,1.5,3.5] or [1,2,4]. A wind.png figure is written.
 description: "Thesis circle under the thesis gust, largest level"

@@ -1,5 +1,5 @@
 # BSMC tuned for the physical plant: bldc actuation (BLDC motor ODE (3.42), speed and voltage
-# limits, motor speed loop; SPEC §4), where the thesis's Table 5-2 gains diverge within 0.1 s.
+# limits, motor speed loop; docs/actuation.md), where the thesis's Table 5-2 gains diverge within 0.1 s.
 # The weighted set spans the thesis's load range: the circle (20 s) at 0.5, 1.5, 10 and 18 kg.
 # Starting around the Table 5-2 gains (init_spread 3) PSO found gains that stay up on the
 # analytic plant but track badly (J = 385) and diverge at 10 kg on MuJoCo; so the swarm starts

@@ -1,5 +1,5 @@
 # Thesis §5.4.2 (Table 5-4, Figs. 5.27-5.31): the circle at 1.5 kg under the three thesis gust
-# levels (D = A sin(0.1 t), SPEC §6) and without wind, 50 s.
+# levels (D = A sin(0.1 t), docs/reproduction.md) and without wind, 50 s.
 base: ../scenarios/circle.yaml
 set: {duration: 50}
 plant: mujoco

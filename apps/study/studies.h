@@ -102,7 +102,7 @@ enum class StudyPlant {
 const char* ToString(StudyPlant plant);
 bool ParseStudyPlant(const std::string& text, StudyPlant* plant);
 
-// Columns of Flight::trace, in this order (SPEC §8 names).
+// Columns of Flight::trace, in this order (docs/contracts.md names).
 const std::vector<std::string>& TraceColumns();
 
 struct FlyOptions {
@@ -115,7 +115,7 @@ struct FlyOptions {
   // Compute final_error (needs the full series from the MuJoCo runner: more memory).
   bool final_error = true;
   // Analytic plant only: a digital controller, evaluated once per step at its start and held
-  // over the RK4 stages (zero-order hold at 1/dt), instead of at every stage (SPEC §6). With
+  // over the RK4 stages (zero-order hold at 1/dt), instead of at every stage (docs/reproduction.md). With
   // sign() switching, stage evaluation lets the switching happen between the stages of a step,
   // so the logged (first-stage) inputs look smooth; under a hold it shows step by step.
   bool zero_order_hold = false;
@@ -131,7 +131,7 @@ struct Flight {
   double t_end = 0.0;         // s, simulated time reached
   Channels iae = Channels::Zero(), ise = Channels::Zero();
   Channels itae = Channels::Zero(), itse = Channels::Zero();
-  // Total variation per second of T [N/s], tau_phi, tau_theta, tau_psi [N m/s] (SPEC §7).
+  // Total variation per second of T [N/s], tau_phi, tau_theta, tau_psi [N m/s] (docs/metrics.md).
   Eigen::Vector4d chattering = Eigen::Vector4d::Zero();
   double peak_rotor_speed = 0.0;  // rad/s, max over rotors and time
   double time_saturated = 0.0;    // s, max over rotors of the time the command was infeasible

@@ -180,7 +180,7 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
   if (any_hold) {
     md << "\nThe same three with a digital controller: evaluated once per step and held over the "
           "step (zero-order hold at " << G10(1.0 / s0.dt) << " Hz), analytic plant. With the "
-          "controller evaluated at every RK4 stage (above, SPEC §6), a sign() switching term "
+          "controller evaluated at every RK4 stage (above, docs/reproduction.md), a sign() switching term "
           "switches between the stages of a step, so the logged first-stage inputs look smooth "
           "and their chattering index is small; under the hold the switching shows step by "
           "step:\n\n"
@@ -205,7 +205,7 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
     md << " | " << FormatFixed(sum, 4) << " |\n";
   }
   md << "\nThe chattering index is the total variation per second of each control input over the "
-        "run (SPEC §7). Gains: ";
+        "run (docs/metrics.md). Gains: ";
   for (std::size_t i = 0; i < runs.size() && i < 3; ++i) {
     md << (i ? ", " : "") << runs[i].name << " `" << runs[i].gains_file << "`";
   }

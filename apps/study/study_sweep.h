@@ -31,7 +31,7 @@ struct SweepAxis {
   bool swept = false;             // listed in the file's grid (else the base scenario's value)
 };
 
-// The thesis gust levels of Table 5-4 (D = A sin(0.1 t) per axis, SPEC §6): "thesis1"
+// The thesis gust levels of Table 5-4 (D = A sin(0.1 t) per axis, docs/reproduction.md): "thesis1"
 // |D| <= (0.5, 1.5, 3.5), "thesis2" (1, 2, 4), "thesis3" (2, 3, 5) m/s^2 (the largest, also
 // called "thesis"). Returns false for other names.
 bool ThesisWind(const std::string& name, Eigen::Vector3d* amplitude);

@@ -72,7 +72,7 @@ CascadeController::Translational CascadeController::ComputeTranslational(const S
   out.thrust_raw = m * (g + acc.z()) / u_z;
   if (!std::isfinite(out.thrust_raw)) return out;
   // (4.52) divides by T before the clamp. T <= 0 is invalid; with negative_thrust = divide the
-  // law still divides by the (negative) T, as the thesis's simulation evidently did (SPEC §6
+  // law still divides by the (negative) T, as the thesis's simulation evidently did (docs/reproduction.md
   // numbers depend on it); with level, or when |T| is ~0, the fallback is level attitude.
   const bool positive = out.thrust_raw > 0.0;
   if (!positive && (!gains_.options.divide_negative_thrust ||

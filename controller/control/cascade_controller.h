@@ -1,11 +1,11 @@
-// BSMC (thesis chapter 4 with the SPEC §5 corrections) and the SMC and BSC baselines.
+// BSMC (thesis chapter 4 with the docs/control.md corrections) and the SMC and BSC baselines.
 //
 // All three share one cascade: per channel i in (x, y, z, phi, theta, psi) the law turns the
 // error e_i = y_i - r_i, its rate and the reference's second derivative into a commanded
 // acceleration a_i (see Gains for the families):
 //   bsmc: delta = (k + c) e + e_dot;  a = r_ddot - (k + c) e_dot - h delta - mu sw(delta)
 //         (this is (4.52) with u~_x = x_dot_des - c_x e_x, and G_R = eta_ddot_des -
-//          (K_R + C_R) E1_dot - H_R delta_R - beta_R of SPEC §5; on the plant it gives
+//          (K_R + C_R) E1_dot - H_R delta_R - beta_R of docs/control.md; on the plant it gives
 //          delta_dot = -h delta - mu sw(delta))
 //   smc:  s = e_dot + lambda e;       a = r_ddot - lambda e_dot - k sw(s)
 //   bsc:  e2 = e_dot + c1 e;          a = r_ddot - c1 e_dot - e - c2 e2
@@ -20,7 +20,7 @@
 // Invalid (valid = false, output still finite): a non-finite input (all outputs zero);
 // u_z <= 1e-6 or cos(theta) ~ 0 (level attitude requested, torques zero); the unclamped T <= 0.
 // For T <= 0, U_x = m a_x / T is still evaluated with the negative T (option negative_thrust =
-// divide, the default: the thesis's numbers of SPEC §6 are reproduced only this way; the thrust
+// divide, the default: the thesis's numbers of docs/reproduction.md are reproduced only this way; the thrust
 // itself is clamped to 0) unless |T| < 1e-9 N or negative_thrust = level, where the fallback is
 // phi_des = theta_des = 0. The desired-angle differentiator is not advanced on a fallback.
 #ifndef QUADSIM_CONTROLLER_CASCADE_CONTROLLER_H_

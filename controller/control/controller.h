@@ -1,4 +1,4 @@
-// The controller interface shared by BSMC, SMC and BSC (thesis chapter 4, SPEC §5).
+// The controller interface shared by BSMC, SMC and BSC (thesis chapter 4, docs/control.md).
 #ifndef QUADSIM_CONTROLLER_CONTROLLER_H_
 #define QUADSIM_CONTROLLER_CONTROLLER_H_
 

@@ -1,5 +1,5 @@
 // Desired roll and pitch from the virtual controls (3.47)/(3.48), the attitude kinematics
-// helpers of the attitude law (4.35), and the desired-angle differentiator (SPEC §5).
+// helpers of the attitude law (4.35), and the desired-angle differentiator (docs/control.md).
 #ifndef QUADSIM_CONTROLLER_DESIRED_ANGLES_H_
 #define QUADSIM_CONTROLLER_DESIRED_ANGLES_H_
 

@@ -148,7 +148,7 @@ Gains Gains::BsmcThesis() {
     g.values_[2 * 6 + s] = h[s];
     g.values_[3 * 6 + s] = mu[s];
   }
-  // SPEC §6: sat(delta/0.1) in x, y, z; sign in phi, theta, psi
+  // docs/reproduction.md: sat(delta/0.1) in x, y, z; sign in phi, theta, psi
   for (int ch = kChX; ch <= kChZ; ++ch) g.switching[ch] = {SwitchingType::kSat, 0.1};
   for (int ch = kChPhi; ch <= kChPsi; ++ch) g.switching[ch] = {SwitchingType::kSign, 0.1};
   return g;
@@ -163,7 +163,7 @@ Gains Gains::SmcDefault() {
     g.values_[0 * 6 + s] = lambda[s];
     g.values_[1 * 6 + s] = k[s];
   }
-  // sign everywhere would run away in fixed-step position loops (SPEC §5); a thin layer there
+  // sign everywhere would run away in fixed-step position loops (docs/control.md); a thin layer there
   for (int ch = kChX; ch <= kChZ; ++ch) g.switching[ch] = {SwitchingType::kSat, 0.1};
   for (int ch = kChPhi; ch <= kChPsi; ++ch) g.switching[ch] = {SwitchingType::kSign, 0.1};
   return g;

@@ -1,5 +1,5 @@
 // Named gains and options of the cascade controllers (BSMC, SMC, BSC), their file format and
-// the switching functions (SPEC §5).
+// the switching functions (docs/control.md).
 //
 // Every controller has 6 channels (x, y, z, phi, theta, psi) and a few gain families. A gain is
 // named "<family>_<channel>", e.g. "c_phi", "mu_z", "lambda_x". The numeric gains, in the order
@@ -9,7 +9,7 @@
 //   differentiator:     backward | filter        how eta_dot_des, eta_ddot_des are obtained
 //   filter_wn:          rad/s (default 200)      second-order filter natural frequency
 //   filter_zeta:        (default 1)              second-order filter damping
-//   psi_source:         reference | measured     psi used in (3.47)/(3.48) (SPEC §6: reference)
+//   psi_source:         reference | measured     psi used in (3.47)/(3.48) (docs/reproduction.md: reference)
 //   negative_thrust:    divide | level           U_x, U_y when the unclamped T <= 0 (see
 //                                                controller/control/cascade_controller.h)
 //
@@ -67,7 +67,7 @@ class Gains {
  public:
   // The defaults of a law (Default(law)).
   explicit Gains(ControlLaw law = ControlLaw::kBsmc);
-  // Thesis Table 5-2, sat(s/0.1) in x, y, z and sign in phi, theta, psi (SPEC §6).
+  // Thesis Table 5-2, sat(s/0.1) in x, y, z and sign in phi, theta, psi (docs/reproduction.md).
   static Gains BsmcThesis();
   // Hand-set baselines that fly the thesis circle at 1.5 kg (apps/gains/smc.yaml, bsc.yaml).
   static Gains SmcDefault();

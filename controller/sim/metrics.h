@@ -1,4 +1,4 @@
-// Flight metrics (SPEC §7), computed streaming: Add one sample per step, then Finish.
+// Flight metrics (docs/metrics.md), computed streaming: Add one sample per step, then Finish.
 //
 // Channels are X, Y, Z, phi, theta, psi (index 0..5). Errors are actual - reference; phi and
 // theta are against phi_des/theta_des of the controller, psi against the reference psi.

@@ -13,7 +13,7 @@
 
 namespace quadsim {
 
-// How rotor commands become forces (SPEC §4).
+// How rotor commands become forces (docs/actuation.md).
 enum class ActuationMode {
   kIdeal,  // commanded s_i = Omega_i^2 acts exactly (may be negative), no motor lag
   kBldc,   // each rotor speed is the BLDC state (3.42), driven by a clamped voltage
@@ -61,7 +61,7 @@ struct Airframe {
   ActuationMode mode = ActuationMode::kIdeal;
   double gravity = 9.81;  // m/s^2
 
-  // Thesis Table 5-1, plus configuration of SPEC §3 (rotor 1 at +x, 2 at -y, 3 at -x, 4 at +y).
+  // Thesis Table 5-1, plus configuration of docs/physics.md (rotor 1 at +x, 2 at -y, 3 at -x, 4 at +y).
   static Airframe Thesis();
   // The same vehicle in X configuration: rotors at 45 degrees between the body axes.
   static Airframe ThesisX();

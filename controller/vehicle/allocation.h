@@ -1,5 +1,5 @@
 // From a wrench command (T, tau) to rotor commands: allocation (3.39) and the BLDC motor speed
-// loop (SPEC §4). Pure functions of the Airframe the controller believes.
+// loop (docs/actuation.md). Pure functions of the Airframe the controller believes.
 #ifndef QUADSIM_CONTROLLER_ALLOCATION_H_
 #define QUADSIM_CONTROLLER_ALLOCATION_H_
 
@@ -46,7 +46,7 @@ Eigen::Vector4d FeasibleSquares(const Airframe& airframe, const Eigen::Matrix4d&
                                 double thrust, const Eigen::Vector3d& torque,
                                 AllocationMode mode);
 
-// Motor speed loop (SPEC §4): voltage [V] in [0, V_max] that drives speed omega [rad/s] towards
+// Motor speed loop (docs/actuation.md): voltage [V] in [0, V_max] that drives speed omega [rad/s] towards
 // omega_des [rad/s] through the motor model (3.42) of the airframe.
 double MotorVoltage(const Airframe& airframe, double k_omega, double omega_des, double omega);
 

@@ -1,4 +1,4 @@
-// Rigid-body state of the quadrotor in the thesis's conventions (SPEC §3).
+// Rigid-body state of the quadrotor in the thesis's conventions (docs/physics.md).
 #ifndef QUADSIM_CONTROLLER_STATE_H_
 #define QUADSIM_CONTROLLER_STATE_H_
 

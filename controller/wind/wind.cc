@@ -37,7 +37,7 @@ class ConstantWind : public Disturbance {
   Eigen::Vector3d d_;  // m/s^2
 };
 
-// D_i = A_i sin(omega t + phase_i) (SPEC §6 thesis gust with omega = 0.1 rad/s).
+// D_i = A_i sin(omega t + phase_i) (docs/reproduction.md thesis gust with omega = 0.1 rad/s).
 class GustWind : public Disturbance {
  public:
   GustWind(const Eigen::Vector3d& a, double omega, const Eigen::Vector3d& phase)

@@ -26,7 +26,7 @@ class Disturbance {
 // Configuration of every shipped disturbance model; see WindConfig::Make.
 struct WindConfig {
   std::string type = "none";  // none | constant | gust | steps | dryden | csv
-  // constant: D = amplitude. gust (thesis, SPEC §6): D_i = amplitude_i * sin(2*pi*f*t... see below)
+  // constant: D = amplitude. gust (thesis, docs/reproduction.md): D_i = amplitude_i * sin(2*pi*f*t... see below)
   Eigen::Vector3d amplitude = Eigen::Vector3d::Zero();  // m/s^2
   // gust: D_i = amplitude_i * sin(omega * t + phase_i), omega in rad/s (thesis gust: 0.1).
   double omega = 0.1;                                   // rad/s

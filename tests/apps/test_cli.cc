@@ -1,4 +1,4 @@
-// `quadsim run` as a user and a script see it (SPEC §8): the built binary is run as a child
+// `quadsim run` as a user and a script see it (docs/contracts.md): the built binary is run as a child
 // process. Bad input exits 2 naming file, line and key, and leaves no output; short flights
 // write timeseries.csv / metrics.json with the contract's columns and fields and the figures at
 // their documented pixel sizes; a diverging flight is a result (exit 0), not a crash; the same
@@ -91,7 +91,7 @@ TEST(Cli, ShortRunWritesTheSpecContract) {
   // Not a terminal: no progress or summary on stderr, and no libx264/libav chatter.
   EXPECT_EQ(r.output, "");
 
-  // timeseries.csv: the SPEC §8 columns, 1 kHz rows by default (dt 1e-3): 1501 rows.
+  // timeseries.csv: the docs/contracts.md columns, 1 kHz rows by default (dt 1e-3): 1501 rows.
   std::ifstream csv(out + "/timeseries.csv");
   ASSERT_TRUE(csv.good());
   std::string header;
@@ -113,7 +113,7 @@ TEST(Cli, ShortRunWritesTheSpecContract) {
   EXPECT_EQ(rows, 1501);
   EXPECT_EQ(last.substr(0, last.find(',')), "1.5");
 
-  // metrics.json: SPEC §8 fields; the overrides took effect.
+  // metrics.json: docs/contracts.md fields; the overrides took effect.
   const nlohmann::json m = ReadJson(out + "/metrics.json");
   EXPECT_EQ(m["status"], "ok");
   for (const char* ch : {"x", "y", "z", "phi", "theta", "psi"}) {
@@ -213,7 +213,7 @@ TEST(Cli, MissingScenarioFileExitsTwo) {
   EXPECT_FALSE(fs::exists(tmp.Path("out")));
 }
 
-// An airframe far beyond its thrust limit (Ω_max gives 19.2 kg, SPEC §6) cannot fly: the run
+// An airframe far beyond its thrust limit (Ω_max gives 19.2 kg, docs/reproduction.md) cannot fly: the run
 // finishes (exit 0) and reports the flight status with its time, it does not crash the program.
 TEST(Cli, DivergingFlightIsAResultNotACrash) {
   TempDir tmp;

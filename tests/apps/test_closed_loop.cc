@@ -1,7 +1,7 @@
 // The closed loop on two plants: the same scenario flown by RunScenario (MuJoCo plant, the flight
 // loop in mjcb_control at every RK4 stage) and by SimulateAnalytic (the analytic plant (3.40),
 // same FlightLoop, same calling contract) must agree; the SMC and BSC baselines fly the circle;
-// the thesis gains in bldc mode are measured (SPEC §4 says they diverge).
+// the thesis gains in bldc mode are measured (docs/actuation.md says they diverge).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -114,7 +114,7 @@ TEST(ClosedLoop, SmcFliesTheCircle) { ExpectBaselineFliesTheCircle("smc"); }
 TEST(ClosedLoop, BscFliesTheCircle) { ExpectBaselineFliesTheCircle("bsc"); }
 
 TEST(ClosedLoop, ThesisGainsInBldcModeAreMeasured) {
-  // The thesis gains on the BLDC plant (SPEC §4): measured, not asserted to fly. The run must
+  // The thesis gains on the BLDC plant (docs/actuation.md): measured, not asserted to fly. The run must
   // finish with a flight status and time (not an internal error) and the same on both plants.
   const Scenario s = Load("circle", {"actuation=bldc", "duration=10"});
   const RunResult m = FlyMujoco(s, /*keep=*/true);

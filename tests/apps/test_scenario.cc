@@ -1,5 +1,5 @@
 // Scenario format (apps/io/scenario.h, apps/scenarios/README.md): every shipped scenario loads,
-// the SPEC §8 overrides work on each, relative paths resolve against the scenario's folder, and
+// the docs/contracts.md overrides work on each, relative paths resolve against the scenario's folder, and
 // bad input is refused with FILE:LINE: key 'KEY': reason.
 #include <unistd.h>
 
@@ -51,7 +51,7 @@ TEST(Scenario, ThesisFourAreShipped) {
   }
 }
 
-// SPEC §8: `--set mass=10 --set duration=3` must work on every shipped scenario, and every
+// docs/contracts.md: `--set mass=10 --set duration=3` must work on every shipped scenario, and every
 // shipped scenario references only files that load (model, gains, wind, trajectory).
 TEST(Scenario, EveryShippedScenarioLoadsAndTakesTheSpecOverrides) {
   const auto files = ShippedScenarios();
@@ -67,7 +67,7 @@ TEST(Scenario, EveryShippedScenarioLoadsAndTakesTheSpecOverrides) {
   }
 }
 
-// The thesis scenarios are SPEC §6's settings.
+// The thesis scenarios are docs/reproduction.md's settings.
 TEST(Scenario, ThesisScenariosUseSpecSection6Settings) {
   for (const char* name : {"setpoint", "circle", "eight", "helix"}) {
     SCOPED_TRACE(name);

@@ -83,7 +83,7 @@ TEST(StudyFly, AnalyticMatchesSimulateAnalytic) {
 // GIVEN the thesis circle, 5 s, on both plants
 // THEN the position IAE agree within 0.5 % (the closed-loop agreement the controller issue
 // requires of MuJoCo vs the analytic plant), the statuses agree, and the trace has rows every
-// 10 ms with the SPEC §8 columns.
+// 10 ms with the docs/contracts.md columns.
 TEST(StudyFly, AnalyticAgreesWithMujoco) {
   const Scenario s = LoadScenario(Circle(), {"duration=5"});
   FlyOptions o;

@@ -1,8 +1,8 @@
-// The thesis's chapter 5 numbers (§5.3, §5.4.1; SPEC §6), flown through the app's own path:
+// The thesis's chapter 5 numbers (§5.3, §5.4.1; docs/reproduction.md), flown through the app's own path:
 // quadsim::LoadScenario on the shipped apps/scenarios/*.yaml and quadsim::RunScenario on the
 // MuJoCo plant, video off. Nothing here is tuned to the numbers: the scenarios are the shipped
 // ones, the only overrides are `video.enabled=false` and, for the mass cases, `mass=...` (the
-// SPEC §8 contract).
+// docs/contracts.md contract).
 //
 // Tolerances are the issue's (issue 3, "Numbers it must reach"): IAE, rise and settling times
 // within 3 % of the thesis, the set point's Z overshoot within 0.005 m.
@@ -74,7 +74,7 @@ TEST(Thesis, SetPoint531) {
 }
 
 TEST(Thesis, Circle532) {
-  // thesis §5.3.2 (50 s, SPEC §6): IAE X, Y, Z 0.2785, 0.3222, 1.9418
+  // thesis §5.3.2 (50 s, docs/reproduction.md): IAE X, Y, Z 0.2785, 0.3222, 1.9418
   const RunResult r = Fly("circle");
   EXPECT_DOUBLE_EQ(r.t_end, 50.0);
   ExpectWithin(r.iae[0], 0.2785, kRel, "IAE X");
@@ -88,7 +88,7 @@ TEST(Thesis, Circle532) {
 }
 
 TEST(Thesis, Eight533) {
-  // thesis §5.3.3: IAE X 0.5381, Z 1.0575 (Y 0.1071 is not reproduced by anyone, SPEC §6:
+  // thesis §5.3.3: IAE X 0.5381, Z 1.0575 (Y 0.1071 is not reproduced by anyone, docs/reproduction.md:
   // the study gets 0.079; not asserted)
   const RunResult r = Fly("eight");
   std::printf("[ thesis ] eight IAE Y ours %.4f thesis 0.1071 (not asserted)\n", r.iae[1]);

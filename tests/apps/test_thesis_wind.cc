@@ -2,7 +2,7 @@
 // the full MuJoCo plant (RunScenario on the shipped circle scenario with `--set`-style overrides).
 //
 // The thesis gives the gust only as a figure (Fig. 5.21): bounded accelerations |D_x| <= A_x,
-// |D_y| <= A_y, |D_z| <= A_z. SPEC §6 records that D = A·sin(0.05·t) per axis fits the X and Z
+// |D_y| <= A_y, |D_z| <= A_z. docs/reproduction.md records that D = A·sin(0.05·t) per axis fits the X and Z
 // IAE of Table 5-4 within 2 %, and that D = A·sin(0.1·t) (our shipped "thesis gust") reproduces
 // the 12 kg load limit under the largest wind. The Y column is not reproduced by any sinusoid we
 // tried (the figure's Y profile is not recoverable), so it is reported, not asserted.

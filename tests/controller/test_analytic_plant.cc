@@ -108,7 +108,7 @@ TEST(AnalyticPlantTest, PlusMixerIs338) {
 
 // GIVEN body rates (P, Q, 0), I_xx = I_yy (so w x I w = 0 for R = 0) and rotors with
 // Omega_r = 20 rad/s whose roll and pitch torques cancel WHEN the derivative is evaluated THEN
-// P_dot = -(J_r/I_xx) Q Omega_r and Q_dot = +(J_r/I_yy) P Omega_r (SPEC §3, (3.26)) exactly.
+// P_dot = -(J_r/I_xx) Q Omega_r and Q_dot = +(J_r/I_yy) P Omega_r (docs/physics.md, (3.26)) exactly.
 TEST(AnalyticPlantTest, GyroscopicTermHasTheSpecSigns) {
   const Airframe a = Airframe::Thesis();
   AnalyticPlant plant(a);
@@ -125,7 +125,7 @@ TEST(AnalyticPlantTest, GyroscopicTermHasTheSpecSigns) {
 }
 
 // GIVEN a constant disturbance D WHEN hovering THEN D is an acceleration added to the COM's
-// (SPEC §3: the appendix code adds Fx, Fy, Fz to x_ddot), independent of the mass.
+// (docs/physics.md: the appendix code adds Fx, Fy, Fz to x_ddot), independent of the mass.
 TEST(AnalyticPlantTest, DisturbanceIsAnAcceleration) {
   struct Constant : Disturbance {
     Eigen::Vector3d Accel_W(double, const Eigen::Vector3d&) const override {

@@ -1,4 +1,4 @@
-// Controller unit tests from the equations of thesis chapters 3-4 and SPEC §3-§5: hover
+// Controller unit tests from the equations of thesis chapters 3-4 and docs/physics.md-§5: hover
 // equilibrium, allocation against (3.38)/(3.39), the desired-angle formulas (3.43)-(3.48), the
 // (4.53) limits, invalid input, the desired-angle differentiators, gains files, and the
 // sliding-mode reaching law delta_dot = -h delta - mu sw(delta) on the analytic plant.
@@ -92,7 +92,7 @@ TEST(Controller, HoverEquilibriumGivesWeightAndZeroTorque) {
 }
 
 TEST(Controller, HoverSpeedsOfSpec) {
-  // SPEC §3: hover speed 351.1 rad/s at 1.5 kg and 286.7 rad/s at 1 kg (rounded to 0.1).
+  // docs/physics.md: hover speed 351.1 rad/s at 1.5 kg and 286.7 rad/s at 1 kg (rounded to 0.1).
   Airframe af = Airframe::Thesis();
   EXPECT_NEAR(af.HoverSpeed(), 351.1, 0.05);
   af.mass = 1.0;
@@ -103,7 +103,7 @@ TEST(Controller, HoverSpeedsOfSpec) {
 // Allocation and mixer
 
 TEST(Allocation, PlusMixerIsEquation338AndAllocationIsEquation339) {
-  // GIVEN the thesis plus airframe (SPEC §3 rotor positions)
+  // GIVEN the thesis plus airframe (docs/physics.md rotor positions)
   const Airframe af = Airframe::Thesis();
   const double kt = af.k_t, kd = af.k_d, l = af.arm_length;
   Eigen::Matrix4d m338;
@@ -167,7 +167,7 @@ TEST(Allocation, MotorSpeedLoopHoldsSpeedAndClampsVoltage) {
   const double v = MotorVoltage(af, 50.0, w, w - 10.0);
   EXPECT_NEAR(af.motor.OmegaDot(w - 10.0, v), 50.0 * 10.0, 1e-9);
   // the voltage is clamped to [0, V_max]; V_max defaults to the steady voltage at Omega_max
-  EXPECT_NEAR(af.VMax(), 96.6, 0.05);  // SPEC §3
+  EXPECT_NEAR(af.VMax(), 96.6, 0.05);  // docs/physics.md
   EXPECT_DOUBLE_EQ(MotorVoltage(af, 1e6, af.omega_max, 0.0), af.VMax());
   EXPECT_DOUBLE_EQ(MotorVoltage(af, 1e6, 0.0, af.omega_max), 0.0);
   EXPECT_DOUBLE_EQ(MotorVoltage(af, 50.0, w, std::nan("")), 0.0);
@@ -199,7 +199,7 @@ TEST(DesiredAngles, InvertVirtualControls343And344) {
 }
 
 TEST(DesiredAngles, AsinArgumentIsClamped) {
-  // U_x sin(psi) - U_y cos(psi) = 1.5 > 1: phi_des = asin(1) (SPEC §5), flagged
+  // U_x sin(psi) - U_y cos(psi) = 1.5 > 1: phi_des = asin(1) (docs/control.md), flagged
   const DesiredAngles d = ComputeDesiredAngles(0.0, -1.5, 0.0, 1.0);
   EXPECT_TRUE(d.clamped);
   EXPECT_DOUBLE_EQ(d.phi, kPi / 2);
@@ -231,7 +231,7 @@ TEST(Limits, ValuesOf453) {
   const Airframe af = Airframe::Thesis();
   const double w2 = (400 * kPi) * (400 * kPi);
   EXPECT_DOUBLE_EQ(af.ThrustMax(), 4 * 2.9842e-5 * w2);
-  EXPECT_NEAR(af.ThrustMax(), 188.5, 0.05);  // SPEC §3
+  EXPECT_NEAR(af.ThrustMax(), 188.5, 0.05);  // docs/physics.md
   EXPECT_DOUBLE_EQ(af.RollPitchTorqueMax(), 2.9842e-5 * 0.5 * w2);
   EXPECT_DOUBLE_EQ(af.YawTorqueMax(), 2 * 3.232e-7 * w2);
 }
@@ -667,7 +667,7 @@ TEST(SlidingMode, EveryLoopOfTheThesisSetPointObeysTheReachingLaw) {
   // torque limits) the mismatch J_r dOmega_r w / I reaches ~80 rad/s^2. That is a property of
   // the ideal actuation's bookkeeping, not of the reaching law, so it is removed here.
   const double jr = 0.0;
-  // GIVEN the thesis set point flight (SPEC §6) on the analytic plant
+  // GIVEN the thesis set point flight (docs/reproduction.md) on the analytic plant
   State x0 = At(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.5));
   const Flight f = FlyAnalytic("setpoint", {}, x0, 5.0, {}, jr);
   const Gains g = Gains::BsmcThesis();

@@ -1,4 +1,4 @@
-// Flight metrics (SPEC §7) against closed forms on synthetic signals.
+// Flight metrics (docs/metrics.md) against closed forms on synthetic signals.
 #include <cmath>
 #include <functional>
 #include <limits>

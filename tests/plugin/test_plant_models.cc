@@ -121,7 +121,7 @@ TEST_F(MujocoTest, ShippedPlusModelIsTable51) {
     EXPECT_EQ(a.rotors[i].yaw_sign, t.rotors[i].yaw_sign) << i;
   }
   EXPECT_LT((a.Mixer() - t.Mixer()).norm(), 1e-15);
-  EXPECT_NEAR(a.HoverSpeed(), 351.1, 0.05);  // SPEC §3
+  EXPECT_NEAR(a.HoverSpeed(), 351.1, 0.05);  // docs/physics.md
 }
 
 TEST_F(MujocoTest, ShippedXModelIsThesisX) {

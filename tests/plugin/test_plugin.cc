@@ -94,7 +94,7 @@ TEST_P(OpenLoopTest, MatchesAnalyticPlant) {
       EXPECT_NEAR(gap / gap_fine, 2.0, 0.2) << gap << " vs " << gap_fine;
     }
   }
-  // The physics of SPEC §3 itself (both plants could share a sign error otherwise).
+  // The physics of docs/physics.md itself (both plants could share a sign error otherwise).
   const State& s = r.mujoco;
   if (std::string(c.name) == "hover") {
     // 4 K_T 287^2 = 9.8323 N vs 9.81 N: a slow climb a = 0.0223 m/s^2 -> z(5 s) = 0.279 m.
@@ -392,7 +392,7 @@ TEST_P(BldcTest, SpeedStaysInRange) {
   quad->mutable_model()->opt.integrator = GetParam();
   const mjModel* m = quad->model();
   const double omega_max = quad->airframe().omega_max;
-  EXPECT_NEAR(quad->airframe().VMax(), 96.6, 0.05);  // SPEC §3
+  EXPECT_NEAR(quad->airframe().VMax(), 96.6, 0.05);  // docs/physics.md
   DataPtr d(mj_makeData(m));
   State x0;
   x0.p_W.z() = 100.0;
