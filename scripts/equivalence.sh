@@ -57,6 +57,26 @@ study envelope sweep apps/studies/envelope.yaml
 study compare compare
 study tune tune apps/studies/tune_bsmc_ideal.yaml --set pso.swarm=6 --set pso.iterations=4
 
+# Some outputs echo the absolute path of the checkout they ran in (metrics.json's scenario.model
+# when a scenario names no model, compare.csv's gains column). The reference was recorded in the
+# repository's primary checkout (git's main worktree); in another worktree of the same repository
+# those paths are mapped to the primary checkout's before hashing, so that the check compares
+# behaviour, not where the worktree lives.
+primary=$(cd "$(git rev-parse --git-common-dir 2>/dev/null || echo .git)/.." 2>/dev/null && pwd) || primary=$root
+if [[ $primary != "$root" ]]; then
+  find "$work/run" "$work/study" -type f \( -name '*.json' -o -name '*.csv' -o -name '*.yaml' \) \
+    -exec "$py" -c '
+import sys
+old, new = sys.argv[1], sys.argv[2]
+for p in sys.argv[3:]:
+    with open(p, encoding="utf-8") as f:
+        s = f.read()
+    if old in s:
+        with open(p, "w", encoding="utf-8") as f:
+            f.write(s.replace(old, new))
+' "$root/" "$primary/" {} +
+fi
+
 {
   (cd "$work/run" && sha256sum ./*/timeseries.csv ./*/metrics.json)
   (cd "$work/study" && sha256sum mass/runs.csv mass_analytic/runs.csv wind/runs.csv \
