@@ -40,7 +40,7 @@ TEST_P(ThesisWindTest, Table54XAndZWithinThreePercent) {
   const RunResult r = FlyCircle(
       {std::string("wind={type: gust, amplitude: ") + c.amplitude + ", omega: 0.05}"});
   // THEN it flies the whole 50 s and X and Z IAE are within the issue's 3 % of the thesis
-  // (the SPEC's fit is 2 %; 3 % is the tolerance every thesis number gets in issue 3).
+  // (docs/reproduction.md's fit is 2 %; 3 % is the tolerance every thesis number gets in issue 3).
   ASSERT_EQ(r.status, "ok") << "status time " << r.status_time;
   EXPECT_NEAR(r.iae[0], c.iae_x, 0.03 * c.iae_x);
   EXPECT_NEAR(r.iae[2], c.iae_z, 0.03 * c.iae_z);

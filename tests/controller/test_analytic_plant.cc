@@ -32,7 +32,7 @@ TEST(AnalyticPlantTest, EqualRotorsClimbOnTheClosedFormParabola) {
 }
 
 // GIVEN hover speed WHEN flown THEN the vehicle stays put: the hover speed formula (3.50)
-// and the mixer agree (SPEC: 351.1 rad/s at 1.5 kg, 286.7 rad/s at 1 kg).
+// and the mixer agree (docs/physics.md: 351.1 rad/s at 1.5 kg, 286.7 rad/s at 1 kg).
 TEST(AnalyticPlantTest, HoverSpeedHolds) {
   Airframe a = Airframe::Thesis();
   EXPECT_NEAR(a.HoverSpeed(), 351.1, 0.05);
@@ -86,7 +86,7 @@ TEST(AnalyticPlantTest, BldcSpeedReachesSteadyState) {
   // 2 s is > 25 time constants (about 70 ms here): the residual is far below 1e-6 rad/s.
   EXPECT_NEAR(x.omega[0], w_ss, 1e-6);
   EXPECT_NEAR(m.SteadyVoltage(w_ss), v, 1e-9);
-  // The SPEC's default supply limit: the steady voltage at Omega_max, 96.6 V.
+  // The default supply limit of docs/actuation.md: the steady voltage at Omega_max, 96.6 V.
   EXPECT_NEAR(a.VMax(), 96.6, 0.05);
 }
 

@@ -1,4 +1,4 @@
-// Controller unit tests from the equations of thesis chapters 3-4 and docs/physics.md-§5: hover
+// Controller unit tests from the equations of thesis chapters 3-4 and docs/physics.md, docs/control.md: hover
 // equilibrium, allocation against (3.38)/(3.39), the desired-angle formulas (3.43)-(3.48), the
 // (4.53) limits, invalid input, the desired-angle differentiators, gains files, and the
 // sliding-mode reaching law delta_dot = -h delta - mu sw(delta) on the analytic plant.
