@@ -11,7 +11,7 @@
 # timeseries.csv, and metrics.json with the wall-clock fields (wall_time, setup_time,
 # real_time_factor) removed. Per study: sweep runs.csv (mass.yaml on MuJoCo and on the analytic
 # plant, wind.yaml), envelope.csv, compare.csv, and the gains.yaml of a short seeded tune.
-# Takes about 2 minutes on 2 cores after the build.
+# Takes about 1 minute on 2 cores after the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -57,25 +57,13 @@ study envelope sweep apps/studies/envelope.yaml
 study compare compare
 study tune tune apps/studies/tune_bsmc_ideal.yaml --set pso.swarm=6 --set pso.iterations=4
 
-# Some outputs echo the absolute path of the checkout they ran in (metrics.json's scenario.model
-# when a scenario names no model, compare.csv's gains column). The reference was recorded in the
-# repository's primary checkout (git's main worktree); in another worktree of the same repository
-# those paths are mapped to the primary checkout's before hashing, so that the check compares
-# behaviour, not where the worktree lives.
-primary=$(cd "$(git rev-parse --git-common-dir 2>/dev/null || echo .git)/.." 2>/dev/null && pwd) || primary=$root
-if [[ $primary != "$root" ]]; then
-  find "$work/run" "$work/study" -type f \( -name '*.json' -o -name '*.csv' -o -name '*.yaml' \) \
-    -exec "$py" -c '
-import sys
-old, new = sys.argv[1], sys.argv[2]
-for p in sys.argv[3:]:
-    with open(p, encoding="utf-8") as f:
-        s = f.read()
-    if old in s:
-        with open(p, "w", encoding="utf-8") as f:
-            f.write(s.replace(old, new))
-' "$root/" "$primary/" {} +
-fi
+# The outputs echo absolute paths of the shipped files (metrics.json names the default model,
+# compare.csv the gains files); they are written relative to the build's source tree, as <src>/,
+# so any checkout or clone of the same code hashes alike.
+src=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt")
+[[ -n $src ]] || { echo "equivalence.sh: no source dir in $build/CMakeCache.txt" >&2; exit 1; }
+find "$work/run" "$work/study" -type f \( -name '*.csv' -o -name '*.json' -o -name '*.yaml' \) \
+  -exec sed -i "s|$src/|<src>/|g" {} +
 
 {
   (cd "$work/run" && sha256sum ./*/timeseries.csv ./*/metrics.json)
