@@ -2,7 +2,6 @@
 
 #include <sstream>
 
-#include "apps/io/scenario.h"
 
 namespace quadsim {
 
@@ -30,7 +29,7 @@ void ThrowInputError(const std::string& file, const std::map<std::string, std::s
     os << ":" << (line >= 0 ? line + 1 : 1);
   }
   os << ": key '" << key << "': " << what;
-  throw ScenarioError(os.str());
+  throw InputError(os.str());
 }
 
 }  // namespace quadsim

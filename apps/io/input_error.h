@@ -1,18 +1,27 @@
-// The one format of bad-input messages for the YAML files a user gives the command line
-// (scenarios, studies): "FILE:LINE: key 'k': what", or "FILE: --set k=v: key 'k': what" when the
-// key (or a parent or child of it) was set by a `--set` override.
+// The one error type and the one message format of bad input in the files a user gives the
+// command line (scenarios, studies, gains, wind CSV): "FILE:LINE: key 'k': what", or
+// "FILE: --set k=v: key 'k': what" when the key (or a parent or child of it) was set by a
+// `--set` override. The command line prints what() and exits with status 2.
 #ifndef QUADSIM_APPS_INPUT_ERROR_H_
 #define QUADSIM_APPS_INPUT_ERROR_H_
 
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
 
 namespace quadsim {
 
-// Throws ScenarioError (apps/io/scenario.h). `overrides` maps dotted keys to "key=value" as typed;
-// the line is `node`'s, else `parent`'s, else 1.
+// Bad user input (input file, override, referenced file). what() is the full message.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// The name the scenario code and its callers use.
+using ScenarioError = InputError;
+
+// Throws InputError. `overrides` maps dotted keys to "key=value" as typed; the line is `node`'s,
+// else `parent`'s, else 1.
 [[noreturn]] void ThrowInputError(const std::string& file,
                                   const std::map<std::string, std::string>& overrides,
                                   const std::string& key, const YAML::Node& node,

@@ -11,7 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "apps/io/input_error.h"
+#include "apps/io/input_reader.h"
 #include "controller/trajectory/trajectories.h"
 
 #ifndef QUADSIM_SOURCE_DIR
@@ -25,212 +25,16 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Where a key came from, for messages: "FILE:LINE" or "FILE: --set k=v".
-class Context {
- public:
-  Context(std::string file, std::map<std::string, std::string> overrides)
-      : file_(std::move(file)), overrides_(std::move(overrides)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const YAML::Node& parent,
-                         const std::string& key, const std::string& what) const {
-    ThrowInputError(file_, overrides_, key, node, parent, what);
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::map<std::string, std::string> overrides_;  // dotted key -> "key=value" as typed
-};
-
-// Reads the keys of one YAML map, checking types and ranges; Finish() refuses unknown keys.
-class MapReader {
- public:
-  MapReader(const Context& ctx, YAML::Node node, std::string prefix, const YAML::Node& parent)
-      : ctx_(ctx), node_(std::move(node)), prefix_(std::move(prefix)) {
-    if (!node_.IsMap()) {
-      ctx_.Fail(node_, parent, prefix_.empty() ? "(top level)" : prefix_, "expected a map of keys");
-    }
-  }
-
-  std::string Key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
-
-  // The child node, or an undefined node when absent. Marks the key as known.
-  YAML::Node Get(const std::string& k) {
-    known_.insert(k);
-    YAML::Node child = node_[k];
-    if (child.IsDefined() && child.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
-    return child;
-  }
-  bool Has(const std::string& k) {
-    known_.insert(k);
-    YAML::Node child = node_[k];
-    return child.IsDefined() && !child.IsNull();
-  }
-
-  [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const {
-    ctx_.Fail(n, node_, Key(k), what);
-  }
-
-  double Number(const std::string& k, double def, double lo, double hi, bool lo_open = false) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return def;
-    const double v = ToNumber(k, n);
-    CheckRange(k, n, v, lo, hi, lo_open);
-    return v;
-  }
-  std::optional<double> OptionalNumber(const std::string& k, double lo, double hi,
-                                       bool lo_open = false) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return std::nullopt;
-    const double v = ToNumber(k, n);
-    CheckRange(k, n, v, lo, hi, lo_open);
-    return v;
-  }
-  long long Integer(const std::string& k, long long def, long long lo, long long hi) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return def;
-    long long v = 0;
-    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
-      Fail(k, n, "expected an integer, got " + Describe(n));
-    }
-    if (v < lo || v > hi) {
-      Fail(k, n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     std::to_string(v));
-    }
-    return v;
-  }
-  bool Bool(const std::string& k, bool def) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return def;
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-      Fail(k, n, "expected true or false, got " + Describe(n));
-    }
-    return v;
-  }
-  std::string String(const std::string& k, const std::string& def) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return def;
-    if (!n.IsScalar()) Fail(k, n, "expected a string, got " + Describe(n));
-    return n.Scalar();
-  }
-  std::string Choice(const std::string& k, const std::string& def,
-                     const std::vector<std::string>& choices) {
-    YAML::Node n = Get(k);
-    const std::string v = String(k, def);
-    for (const auto& c : choices) {
-      if (v == c) return v;
-    }
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-    Fail(k, n, "'" + v + "' is not one of: " + list);
-  }
-  Eigen::VectorXd Vector(const std::string& k, const Eigen::VectorXd& def) {
-    YAML::Node n = Get(k);
-    if (!n.IsDefined()) return def;
-    return ToVector(k, n, def.size());
-  }
-  Eigen::Vector3d Vec3(const std::string& k, const Eigen::Vector3d& def) {
-    return Vector(k, def);
-  }
-
-  double ToNumber(const std::string& k, const YAML::Node& n) const {
-    double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
-      Fail(k, n, "expected a number, got " + Describe(n));
-    }
-    if (!std::isfinite(v)) Fail(k, n, "must be finite");
-    return v;
-  }
-  Eigen::VectorXd ToVector(const std::string& k, const YAML::Node& n, int size) const {
-    if (!n.IsSequence() || static_cast<int>(n.size()) != size) {
-      Fail(k, n, "expected a list of " + std::to_string(size) + " numbers, got " + Describe(n));
-    }
-    Eigen::VectorXd v(size);
-    for (int i = 0; i < size; ++i) {
-      double x = 0;
-      if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x)) {
-        Fail(k, n, "element " + std::to_string(i) + " is not a finite number");
-      }
-      v[i] = x;
-    }
-    return v;
-  }
-  void CheckRange(const std::string& k, const YAML::Node& n, double v, double lo, double hi,
-                  bool lo_open) const {
-    if ((lo_open ? v <= lo : v < lo) || v > hi) {
-      std::ostringstream os;
-      os << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << v;
-      Fail(k, n, os.str());
-    }
-  }
-
-  // Refuses any key of the map that no Get() asked for.
-  void Finish() const {
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const std::string k = it->first.Scalar();
-      if (known_.count(k) == 0) {
-        std::string list;
-        for (const auto& c : known_) list += (list.empty() ? "" : ", ") + c;
-        ctx_.Fail(it->first, node_, Key(k), "unknown key (known here: " + list + ")");
-      }
-    }
-  }
-
-  static std::string Describe(const YAML::Node& n) {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    if (n.IsSequence()) return "a list of " + std::to_string(n.size());
-    if (n.IsMap()) return "a map";
-    return "nothing";
-  }
-
-  const YAML::Node& node() const { return node_; }
-  const Context& ctx() const { return ctx_; }
-
- private:
-  const Context& ctx_;
-  YAML::Node node_;
-  std::string prefix_;
-  std::set<std::string> known_;
-};
-
-std::string ResolvePath(const std::string& dir, const std::string& p) {
-  if (p.empty()) return p;
-  fs::path path(p);
-  if (path.is_absolute()) return p;
-  return (fs::path(dir) / path).lexically_normal().string();
-}
-
-// A path key that must name an existing regular file.
-std::string ExistingFile(MapReader& r, const std::string& k, const std::string& dir,
-                         const std::string& def) {
-  YAML::Node n = r.Get(k);
-  if (!n.IsDefined()) return def;
-  const std::string raw = r.String(k, "");
-  if (raw.empty()) r.Fail(k, n, "empty path");
-  const std::string p = ResolvePath(dir, raw);
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) r.Fail(k, n, "file not found: " + p);
-  return p;
-}
-
-// A scalar as text (numbers keep the spelling the user wrote).
-std::string ScalarText(MapReader& r, const std::string& k, const YAML::Node& n) {
-  if (!n.IsScalar()) r.Fail(k, n, "expected a single value, got " + MapReader::Describe(n));
-  return n.Scalar();
-}
-
 // trajectory: {type: ..., <MakeTrajectory parameters>}. Waypoint `points` may be a list of
 // [t, x, y, z] or the factory's "t x y z; ..." text.
-void ReadTrajectory(MapReader& parent, Scenario* s) {
+void ReadTrajectory(InputReader& parent, Scenario* s) {
   YAML::Node n = parent.Get("trajectory");
   if (!n.IsDefined()) return;
   if (n.IsScalar()) {  // shorthand: trajectory: circle
     s->trajectory = parent.Choice("trajectory", "setpoint", TrajectoryTypes());
     return;
   }
-  MapReader r(parent.ctx(), n, "trajectory", parent.node());
+  InputReader r = parent.Sub(n, "trajectory");
   s->trajectory = r.Choice("type", "setpoint", TrajectoryTypes());
   std::map<std::string, YAML::Node> nodes;
   for (auto it = n.begin(); it != n.end(); ++it) {
@@ -248,7 +52,7 @@ void ReadTrajectory(MapReader& parent, Scenario* s) {
       }
       s->trajectory_params[k] = os.str();
     } else {
-      s->trajectory_params[k] = ScalarText(r, k, v);
+      s->trajectory_params[k] = r.ToScalar(k, v);
     }
   }
   std::string error;
@@ -264,11 +68,11 @@ void ReadTrajectory(MapReader& parent, Scenario* s) {
 
 // switching: per channel (x, y, z, phi, theta, psi) or group (position = x, y, z;
 // attitude = phi, theta, psi): a function name or {function, boundary}. Returns gains params.
-std::vector<std::pair<std::string, std::string>> ReadSwitching(MapReader& parent) {
+std::vector<std::pair<std::string, std::string>> ReadSwitching(InputReader& parent) {
   std::vector<std::pair<std::string, std::string>> params;
   YAML::Node n = parent.Get("switching");
   if (!n.IsDefined()) return params;
-  MapReader r(parent.ctx(), n, "switching", parent.node());
+  InputReader r = parent.Sub(n, "switching");
   const std::vector<std::pair<std::string, std::vector<std::string>>> groups = {
       {"position", {"x", "y", "z"}}, {"attitude", {"phi", "theta", "psi"}},
       {"x", {"x"}}, {"y", {"y"}}, {"z", {"z"}},
@@ -281,7 +85,7 @@ std::vector<std::pair<std::string, std::string>> ReadSwitching(MapReader& parent
     if (v.IsScalar()) {
       function = r.Choice(key, "", {"sign", "sat", "tanh"});
     } else {
-      MapReader m(parent.ctx(), v, r.Key(key), n);
+      InputReader m = r.Sub(v, key);
       function = m.Choice("function", "sat", {"sign", "sat", "tanh"});
       boundary = m.OptionalNumber("boundary", 0.0, 1e6, /*lo_open=*/true);
       m.Finish();
@@ -300,12 +104,12 @@ std::vector<std::pair<std::string, std::string>> ReadSwitching(MapReader& parent
   return params;
 }
 
-WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long long seed) {
+WindConfig ReadWind(InputReader& parent, unsigned long long seed) {
   WindConfig w;
   w.seed = seed;
   YAML::Node n = parent.Get("wind");
   if (!n.IsDefined()) return w;
-  MapReader r(parent.ctx(), n, "wind", parent.node());
+  InputReader r = parent.Sub(n, "wind");
   w.type = r.Choice("type", "none", {"none", "constant", "gust", "steps", "dryden", "csv"});
   w.amplitude = r.Vec3("amplitude", w.amplitude);
   w.omega = r.Number("omega", w.omega, 0.0, 1e4);
@@ -314,7 +118,7 @@ WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long lon
   if (steps.IsDefined()) {
     if (!steps.IsSequence()) r.Fail("steps", steps, "expected a list of {t: s, value: [dx,dy,dz]}");
     for (std::size_t i = 0; i < steps.size(); ++i) {
-      MapReader s(parent.ctx(), steps[i], "wind.steps[" + std::to_string(i) + "]", steps);
+      InputReader s = r.Sub(steps[i], "steps[" + std::to_string(i) + "]");
       const double t = s.Number("t", 0.0, 0.0, 1e9);
       if (!w.step_times.empty() && t <= w.step_times.back()) {
         s.Fail("t", steps[i], "step times must increase");
@@ -332,7 +136,7 @@ WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long lon
   w.sample_dt = r.Number("sample_dt", w.sample_dt, 0.0, 10.0, true);
   w.seed = static_cast<unsigned long long>(
       r.Integer("seed", static_cast<long long>(seed), 0, std::numeric_limits<long long>::max()));
-  w.csv_path = ExistingFile(r, "csv", dir, "");
+  w.csv_path = r.ExistingFile("csv");
   if (w.type == "steps" && w.step_times.empty()) r.Fail("steps", n, "required for type steps");
   if (w.type == "csv" && w.csv_path.empty()) r.Fail("csv", n, "required for type csv");
   r.Finish();
@@ -341,80 +145,25 @@ WindConfig ReadWind(MapReader& parent, const std::string& dir, unsigned long lon
   return w;
 }
 
-// Applies "a.b.c=value" to the tree, creating maps as needed.
-void SetPath(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
-             const YAML::Node& value) {
-  if (i + 1 == parts.size()) {
-    node[parts[i]] = value;
-    return;
-  }
-  YAML::Node child = node[parts[i]];
-  if (!child.IsDefined() || !child.IsMap()) {
-    node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-  }
-  SetPath(node[parts[i]], parts, i + 1, value);
-}
-
 }  // namespace
 
 std::string DefaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml"; }
 std::string DefaultGainsPath() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/gains/thesis.yaml"; }
 std::string ScenarioDir() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/scenarios"; }
 
-Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
-                       const std::string& dir, const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ": key '(syntax)': " +
-                        e.msg);
-  }
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) {
-    throw ScenarioError(file + ":1: key '(top level)': expected a map of keys");
-  }
+namespace {
 
-  // Overrides: "key=value", value parsed as YAML.
-  std::map<std::string, std::string> set_map;
-  for (const std::string& o : overrides) {
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw ScenarioError(file + ": --set " + o + ": key '" + o +
-                          "': expected key=value (e.g. video.fps=30)");
-    }
-    const std::string key = o.substr(0, eq);
-    const std::string text = o.substr(eq + 1);
-    std::vector<std::string> parts;
-    std::stringstream ss(key);
-    std::string part;
-    while (std::getline(ss, part, '.')) {
-      if (part.empty()) {
-        throw ScenarioError(file + ": --set " + o + ": key '" + key + "': empty path element");
-      }
-      parts.push_back(part);
-    }
-    YAML::Node value;
-    try {
-      value = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      throw ScenarioError(file + ": --set " + o + ": key '" + key + "': " + e.msg);
-    }
-    SetPath(root, parts, 0, value);
-    set_map[key] = o;
-  }
-
-  Context ctx(file, set_map);
-  MapReader r(ctx, root, "", root);
+Scenario ReadScenario(InputReader r) {
+  const YAML::Node& root = r.node();
   Scenario s;
-  s.file = file;
-  s.dir = dir;
-  s.name = r.String("name", fs::path(file).stem().string());
+  s.file = r.file();
+  s.dir = r.dir();
+  s.name = r.String("name", fs::path(s.file).stem().string());
   if (s.name.empty() || s.name.find('/') != std::string::npos) {
     r.Fail("name", root["name"], "must be a non-empty name without '/'");
   }
   s.description = r.String("description", "");
-  s.model = ExistingFile(r, "model", dir, DefaultModelPath());
+  s.model = r.ExistingFile("model", DefaultModelPath());
   s.mass = r.OptionalNumber("mass", 0.0, 1000.0, /*lo_open=*/true);
   s.controller_mass = r.OptionalNumber("controller_mass", 0.0, 1000.0, true);
   {
@@ -424,7 +173,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
     if (!ParseControlLaw(s.controller, &law)) r.Fail("controller", n, "unknown controller");
     s.gains = Gains::Default(law);
     YAML::Node gn = r.Get("gains");
-    s.gains_file = ExistingFile(r, "gains", dir, "");
+    s.gains_file = r.ExistingFile("gains");
     if (!s.gains_file.empty()) {
       std::string error;
       if (!LoadGainsFile(s.gains_file, law, &s.gains, &error)) r.Fail("gains", gn, error);
@@ -441,12 +190,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
     }
     YAML::Node go = r.Get("gains_override");
     if (go.IsDefined()) {
-      MapReader g(ctx, go, "gains_override", root);
+      InputReader g = r.Sub(go, "gains_override");
       for (auto it = go.begin(); it != go.end(); ++it) {
         const std::string k = it->first.Scalar();
         YAML::Node v = g.Get(k);
         if (!v.IsDefined()) continue;
-        const std::string error = s.gains.Apply({{k, ScalarText(g, k, v)}});
+        const std::string error = s.gains.Apply({{k, g.ToScalar(k, v)}});
         if (!error.empty()) g.Fail(k, v, error);
       }
       g.Finish();
@@ -457,7 +206,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   ReadTrajectory(r, &s);
   s.seed = static_cast<unsigned long long>(
       r.Integer("seed", 1, 0, std::numeric_limits<long long>::max()));
-  s.wind = ReadWind(r, dir, s.seed);
+  s.wind = ReadWind(r, s.seed);
   {
     YAML::Node n = r.Get("actuation");
     const std::string a = r.Choice("actuation", "ideal", {"ideal", "bldc"});
@@ -470,7 +219,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   s.integrator = r.Choice("integrator", "rk4", {"rk4", "euler"});
   YAML::Node init = r.Get("initial");
   if (init.IsDefined()) {
-    MapReader i(ctx, init, "initial", root);
+    InputReader i = r.Sub(init, "initial");
     s.initial.position = i.Vec3("position", s.initial.position);
     s.initial.euler = i.Vec3("euler", s.initial.euler);
     if (std::abs(s.initial.euler.y()) >= kPi / 2) {
@@ -485,7 +234,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   }
   YAML::Node video = r.Get("video");
   if (video.IsDefined()) {
-    MapReader v(ctx, video, "video", root);
+    InputReader v = r.Sub(video, "video");
     s.video.enabled = v.Bool("enabled", s.video.enabled);
     s.video.width = static_cast<int>(v.Integer("width", s.video.width, 16, 3840));
     s.video.height = static_cast<int>(v.Integer("height", s.video.height, 16, 2160));
@@ -498,13 +247,13 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   }
   YAML::Node logn = r.Get("log");
   if (logn.IsDefined()) {
-    MapReader l(ctx, logn, "log", root);
+    InputReader l = r.Sub(logn, "log");
     s.log_rate = l.Number("rate", s.log_rate, 0.0, 1e6, /*lo_open=*/true);
     l.Finish();
   }
   YAML::Node figs = r.Get("figures");
   if (figs.IsDefined()) {
-    MapReader f(ctx, figs, "figures", root);
+    InputReader f = r.Sub(figs, "figures");
     s.figures = f.Bool("enabled", true);
     f.Finish();
   }
@@ -516,18 +265,15 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
   return s;
 }
 
+}  // namespace
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
+                       const std::string& dir, const std::vector<std::string>& overrides) {
+  return ReadScenario(InputReader::Parse(yaml_text, file, dir, overrides));
+}
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  std::error_code ec;
-  if (!in || !fs::is_regular_file(path, ec)) {
-    throw ScenarioError(path + ":0: key '(file)': cannot read the scenario file");
-  }
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string dir = fs::path(path).parent_path().empty()
-                              ? std::string(".")
-                              : fs::path(path).parent_path().string();
-  return ParseScenario(buf.str(), path, dir, overrides);
+  return ReadScenario(InputReader::Load(path, overrides, "scenario file"));
 }
 
 }  // namespace quadsim

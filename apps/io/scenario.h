@@ -3,7 +3,7 @@
 //
 // LoadScenario parses a file, applies `--set key=value` overrides, checks every key (unknown keys,
 // wrong types, out-of-range values, missing files) and resolves relative paths against the
-// scenario's own folder. Errors throw ScenarioError with a message of the form
+// scenario's own folder. Errors throw ScenarioError (apps/io/input_error.h) with a message of the form
 //   FILE:LINE: key 'wind.amplitude': expected a list of 3 numbers
 // so that the command line can print it and exit with status 2.
 #ifndef QUADSIM_APPS_SCENARIO_H_
@@ -17,16 +17,13 @@
 
 #include <Eigen/Dense>
 
+#include "apps/io/input_error.h"  // ScenarioError
 #include "controller/vehicle/airframe.h"
 #include "controller/control/gains.h"
 #include "controller/wind/wind.h"
 
 namespace quadsim {
 
-// Bad user input (scenario file, override, referenced file). what() is the full message.
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Video options (the render engineer's VideoWriter/Renderer consume them).
 struct VideoSpec {

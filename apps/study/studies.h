@@ -26,71 +26,10 @@
 
 #include "apps/run/runner.h"
 #include "controller/tune/parallel_for.h"
+#include "apps/io/input_reader.h"
 #include "apps/io/scenario.h"
 
 namespace quadsim {
-
-// ---------------------------------------------------------------------------------------------
-// Study files (SWEEP.yaml, TUNE.yaml): YAML maps read with messages "FILE:LINE: key 'a.b': what"
-// (thrown as ScenarioError, so the command line exits 2).
-
-class StudyReader {
- public:
-  // Loads `path` and applies `overrides` ("a.b=value", value parsed as YAML). Throws
-  // ScenarioError when the file cannot be read or parsed or the top level is not a map.
-  static StudyReader Load(const std::string& path, const std::vector<std::string>& overrides);
-  // Reads YAML text (tests); relative paths resolve against `dir`.
-  static StudyReader Parse(const std::string& text, const std::string& file,
-                           const std::string& dir, const std::vector<std::string>& overrides);
-
-  const std::string& file() const { return *file_; }
-  const std::string& dir() const { return *dir_; }
-  const YAML::Node& node() const { return node_; }
-  // "prefix.k" (or "k" at the top level).
-  std::string Key(const std::string& k) const;
-
-  // The child (undefined when absent or null); marks k as known.
-  YAML::Node Get(const std::string& k);
-  bool Has(const std::string& k);
-  double Number(const std::string& k, double def, double lo, double hi);
-  long long Integer(const std::string& k, long long def, long long lo, long long hi);
-  bool Bool(const std::string& k, bool def);
-  std::string String(const std::string& k, const std::string& def);
-  std::string Choice(const std::string& k, const std::string& def,
-                     const std::vector<std::string>& choices);
-  // A path relative to the study file's folder; must name an existing file.
-  std::string ExistingFile(const std::string& k);
-  // A nested map.
-  StudyReader Child(const std::string& k);
-  // Reader for an arbitrary node under this one (list elements): key names it in messages.
-  StudyReader Sub(const YAML::Node& node, const std::string& key) const;
-
-  // Converters with messages naming `k` under this reader.
-  double ToNumber(const std::string& k, const YAML::Node& n) const;
-  std::vector<double> ToNumbers(const std::string& k, const YAML::Node& n) const;
-  std::string ToScalar(const std::string& k, const YAML::Node& n) const;
-
-  [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const;
-  // Refuses every key of the map that no Get/Has asked for.
-  void Finish() const;
-
-  static std::string Describe(const YAML::Node& n);
-  // A path relative to dir() (absolute paths unchanged).
-  std::string Resolve(const std::string& p) const;
-
- private:
-  StudyReader(std::shared_ptr<const std::string> file, std::shared_ptr<const std::string> dir,
-              YAML::Node node, std::string prefix,
-              std::shared_ptr<const std::map<std::string, std::string>> overrides);
-  std::shared_ptr<const std::string> file_, dir_;
-  YAML::Node node_;
-  std::string prefix_;
-  std::shared_ptr<const std::map<std::string, std::string>> overrides_;  // key -> "key=value"
-  std::set<std::string> known_;
-};
-
-// A YAML node as the text of a `--set key=value` value (flow style, one line).
-std::string YamlFlow(const YAML::Node& n);
 
 // ---------------------------------------------------------------------------------------------
 // One flight

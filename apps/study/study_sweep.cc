@@ -51,13 +51,13 @@ std::string Sanitize(const std::string& s) {
 
 // ---- axis values from the file
 
-AxisValue MassValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+AxisValue MassValue(InputReader& r, const std::string& key, const YAML::Node& n) {
   const double m = r.ToNumber(key, n);
   if (!(m > 0)) r.Fail(key, n, "masses must be > 0 kg");
   return {n.Scalar(), {"mass=" + n.Scalar()}};
 }
 
-AxisValue WindValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+AxisValue WindValue(InputReader& r, const std::string& key, const YAML::Node& n) {
   if (n.IsScalar()) {
     const std::string name = n.Scalar();
     if (name == "none") return {"none", {"wind={type: none}"}};
@@ -85,13 +85,13 @@ AxisValue WindValue(StudyReader& r, const std::string& key, const YAML::Node& n)
   return {label, {"wind=" + YamlFlow(copy)}};
 }
 
-AxisValue ControllerValue(StudyReader& r, const std::string& key, const YAML::Node& n,
+AxisValue ControllerValue(InputReader& r, const std::string& key, const YAML::Node& n,
                           const std::string& base_controller) {
   std::string name, gains, label;
   if (n.IsScalar()) {
     name = n.Scalar();
   } else if (n.IsMap()) {
-    StudyReader e = r.Sub(n, key);
+    InputReader e = r.Sub(n, key);
     YAML::Node cn = e.Get("controller");
     if (!cn.IsDefined()) e.Fail("controller", n, "required (bsmc, smc or bsc)");
     name = e.ToScalar("controller", cn);
@@ -119,13 +119,13 @@ AxisValue ControllerValue(StudyReader& r, const std::string& key, const YAML::No
   return v;
 }
 
-AxisValue ActuationValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+AxisValue ActuationValue(InputReader& r, const std::string& key, const YAML::Node& n) {
   const std::string a = r.ToScalar(key, n);
   if (a != "ideal" && a != "bldc") r.Fail(key, n, "'" + a + "' is not one of: ideal, bldc");
   return {a, {"actuation=" + a}};
 }
 
-AxisValue SeedValue(StudyReader& r, const std::string& key, const YAML::Node& n) {
+AxisValue SeedValue(InputReader& r, const std::string& key, const YAML::Node& n) {
   long long v = 0;
   if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v) || v < 0) {
     r.Fail(key, n, "seeds must be integers >= 0");
@@ -194,7 +194,7 @@ bool ThesisWind(const std::string& name, Eigen::Vector3d* a) {
 
 SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const std::string& dir,
                          const std::vector<std::string>& overrides) {
-  StudyReader r = StudyReader::Parse(text, file, dir, overrides);
+  InputReader r = InputReader::Parse(text, file, dir, overrides);
   SweepSpec spec;
   spec.file = file;
   {
@@ -203,7 +203,7 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
     spec.base_file = r.ExistingFile("base");
   }
   if (r.Has("set")) {
-    StudyReader st = r.Child("set");
+    InputReader st = r.Child("set");
     for (auto it = st.node().begin(); it != st.node().end(); ++it) {
       const std::string k = it->first.Scalar();
       st.Get(k);
@@ -224,10 +224,10 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
 
   const bool has_envelope = r.Has("envelope");
   std::map<std::string, YAML::Node> grid_nodes;
-  StudyReader* grid_reader = nullptr;
-  std::unique_ptr<StudyReader> g;
+  InputReader* grid_reader = nullptr;
+  std::unique_ptr<InputReader> g;
   if (r.Has("grid")) {
-    g = std::make_unique<StudyReader>(r.Child("grid"));
+    g = std::make_unique<InputReader>(r.Child("grid"));
     grid_reader = g.get();
   }
   for (const char* axis : kAxisNames) {
@@ -294,7 +294,7 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
     if (n.IsDefined() && n.IsScalar()) {
       spec.figures = r.Bool("figures", true);
     } else if (n.IsDefined()) {
-      StudyReader f = r.Child("figures");
+      InputReader f = r.Child("figures");
       spec.figures = f.Bool("enabled", true);
       YAML::Node on = f.Get("overlay");
       spec.overlay = f.Choice("overlay", "", {"", "mass", "wind", "controller", "actuation",
@@ -306,7 +306,7 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
     }
   }
   if (has_envelope) {
-    StudyReader e = r.Child("envelope");
+    InputReader e = r.Child("envelope");
     spec.envelope.enabled = true;
     spec.envelope.min = e.Number("min", spec.envelope.min, 1e-6, 1000.0);
     spec.envelope.max = e.Number("max", spec.envelope.max, 1e-6, 1000.0);
@@ -324,7 +324,7 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
 }
 
 SweepSpec LoadSweepSpec(const std::string& path, const std::vector<std::string>& overrides) {
-  StudyReader probe = StudyReader::Load(path, {});
+  InputReader probe = InputReader::Load(path, {}, "study file");
   std::ifstream in(path);
   std::stringstream buf;
   buf << in.rdbuf();

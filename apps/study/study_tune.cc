@@ -79,7 +79,7 @@ nlohmann::json EvaluationJson(const TuneSpec& spec, const TuneEvaluation& e) {
 
 TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const std::string& dir,
                        const std::vector<std::string>& overrides) {
-  StudyReader r = StudyReader::Parse(text, file, dir, overrides);
+  InputReader r = InputReader::Parse(text, file, dir, overrides);
   TuneSpec spec;
   spec.file = file;
   {
@@ -102,7 +102,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
     }
   }
   if (r.Has("gains_override")) {
-    StudyReader g = r.Child("gains_override");
+    InputReader g = r.Child("gains_override");
     for (auto it = g.node().begin(); it != g.node().end(); ++it) {
       const std::string k = it->first.Scalar();
       YAML::Node v = g.Get(k);
@@ -141,14 +141,14 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       }
     } else {
       r.Fail("tune", n, "expected 'all' or a non-empty list of gain names, got " +
-                            StudyReader::Describe(n));
+                            InputReader::Describe(n));
     }
   }
   for (const auto& name : spec.names) {
     spec.index.push_back(static_cast<int>(std::find(all.begin(), all.end(), name) - all.begin()));
   }
   double lo = 0.0, hi = 100.0;  // thesis §4.3 search range
-  auto read_bounds = [&](StudyReader& rr, const std::string& k, const YAML::Node& n, double* l,
+  auto read_bounds = [&](InputReader& rr, const std::string& k, const YAML::Node& n, double* l,
                          double* h) {
     const std::vector<double> b = rr.ToNumbers(k, n);
     if (b.size() != 2) rr.Fail(k, n, "expected [lower, upper]");
@@ -164,7 +164,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   spec.pso.lower = Eigen::VectorXd::Constant(static_cast<int>(spec.names.size()), lo);
   spec.pso.upper = Eigen::VectorXd::Constant(static_cast<int>(spec.names.size()), hi);
   if (r.Has("bounds_override")) {
-    StudyReader b = r.Child("bounds_override");
+    InputReader b = r.Child("bounds_override");
     for (auto it = b.node().begin(); it != b.node().end(); ++it) {
       const std::string k = it->first.Scalar();
       YAML::Node v = b.Get(k);
@@ -193,14 +193,14 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   }
 
   if (r.Has("objective")) {
-    StudyReader o = r.Child("objective");
+    InputReader o = r.Child("objective");
     const std::string idx = o.Choice("index", "iae", {"iae", "ise", "itae", "itse"});
     spec.performance = idx == "ise"    ? PerformanceIndex::kIse
                        : idx == "itae" ? PerformanceIndex::kItae
                        : idx == "itse" ? PerformanceIndex::kItse
                                        : PerformanceIndex::kIae;
     if (o.Has("weights")) {
-      StudyReader w = o.Child("weights");
+      InputReader w = o.Child("weights");
       for (int c = 0; c < kNumChannels; ++c) {
         spec.channel_weights[c] = w.Number(ChannelName(c), 1.0, 0.0, 1e9);
       }
@@ -217,7 +217,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
     }
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string key = "scenarios[" + std::to_string(i) + "]";
-      StudyReader e = r.Sub(n[i], key);
+      InputReader e = r.Sub(n[i], key);
       YAML::Node fn = e.Get("file");
       if (!fn.IsDefined()) e.Fail("file", n[i], "required (a scenario file)");
       const std::string path = e.ExistingFile("file");
@@ -226,7 +226,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       std::vector<std::string> sets = common;
       ts.label = fs::path(path).stem().string();
       if (e.Has("set")) {
-        StudyReader st = e.Child("set");
+        InputReader st = e.Child("set");
         for (auto it = st.node().begin(); it != st.node().end(); ++it) {
           const std::string k = it->first.Scalar();
           st.Get(k);
@@ -249,7 +249,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   }
 
   if (r.Has("pso")) {
-    StudyReader p = r.Child("pso");
+    InputReader p = r.Child("pso");
     spec.pso.swarm_size = static_cast<int>(p.Integer("swarm", 40, 1, 100000));
     spec.pso.iterations = static_cast<int>(p.Integer("iterations", 100, 0, 1000000));
     spec.pso.seed = static_cast<std::uint64_t>(
@@ -289,8 +289,8 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
 }
 
 TuneSpec LoadTuneSpec(const std::string& path, const std::vector<std::string>& overrides) {
-  // StudyReader::Load does the file checks; re-read through Parse for one code path.
-  StudyReader probe = StudyReader::Load(path, {});
+  // InputReader::Load does the file checks; re-read through Parse for one code path.
+  InputReader probe = InputReader::Load(path, {}, "study file");
   std::ifstream in(path);
   std::stringstream buf;
   buf << in.rdbuf();

@@ -1,0 +1,93 @@
+// The one reader of the YAML input files (scenarios, studies: sweep and tune, gains files): reads
+// one map of keys at a time, checks types and ranges, refuses unknown keys, resolves relative
+// paths against the file's folder, and reports bad input as InputError with the message
+//   FILE:LINE: key 'a.b': problem
+// (or "FILE: --set a.b=v: key 'a.b': problem" for a key set on the command line), see
+// apps/io/input_error.h.
+#ifndef QUADSIM_APPS_INPUT_READER_H_
+#define QUADSIM_APPS_INPUT_READER_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <yaml-cpp/yaml.h>
+
+#include "apps/io/input_error.h"
+
+namespace quadsim {
+
+class InputReader {
+ public:
+  // Loads `path` and applies `overrides` ("a.b=value", value parsed as YAML). `what` names the
+  // kind of file in messages ("scenario file", "study file"). Throws InputError when the file
+  // cannot be read or parsed or the top level is not a map.
+  static InputReader Load(const std::string& path, const std::vector<std::string>& overrides,
+                          const std::string& what);
+  // Reads YAML text; relative paths resolve against `dir`, messages name `file`.
+  static InputReader Parse(const std::string& text, const std::string& file,
+                           const std::string& dir, const std::vector<std::string>& overrides);
+
+  const std::string& file() const { return *file_; }
+  const std::string& dir() const { return *dir_; }
+  const YAML::Node& node() const { return node_; }
+  // "prefix.k" (or "k" at the top level).
+  std::string Key(const std::string& k) const;
+
+  // The child (undefined when absent or null); marks k as known.
+  YAML::Node Get(const std::string& k);
+  bool Has(const std::string& k);
+  double Number(const std::string& k, double def, double lo, double hi, bool lo_open = false);
+  std::optional<double> OptionalNumber(const std::string& k, double lo, double hi,
+                                       bool lo_open = false);
+  long long Integer(const std::string& k, long long def, long long lo, long long hi);
+  bool Bool(const std::string& k, bool def);
+  std::string String(const std::string& k, const std::string& def);
+  std::string Choice(const std::string& k, const std::string& def,
+                     const std::vector<std::string>& choices);
+  Eigen::VectorXd Vector(const std::string& k, const Eigen::VectorXd& def);
+  Eigen::Vector3d Vec3(const std::string& k, const Eigen::Vector3d& def);
+  // A path relative to the file's folder; must name an existing regular file. `def` when absent.
+  std::string ExistingFile(const std::string& k, const std::string& def = "");
+  // A nested map (must be present and a map).
+  InputReader Child(const std::string& k);
+  // Reader for an arbitrary node under this one (list elements): key names it in messages.
+  InputReader Sub(const YAML::Node& node, const std::string& key) const;
+
+  // Converters with messages naming `k` under this reader.
+  double ToNumber(const std::string& k, const YAML::Node& n) const;
+  std::vector<double> ToNumbers(const std::string& k, const YAML::Node& n) const;
+  Eigen::VectorXd ToVector(const std::string& k, const YAML::Node& n, int size) const;
+  std::string ToScalar(const std::string& k, const YAML::Node& n) const;
+  void CheckRange(const std::string& k, const YAML::Node& n, double v, double lo, double hi,
+                  bool lo_open) const;
+
+  [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const;
+  // Refuses every key of the map that no Get/Has asked for.
+  void Finish() const;
+
+  static std::string Describe(const YAML::Node& n);
+  // A path relative to dir() (absolute paths unchanged).
+  std::string Resolve(const std::string& p) const;
+
+ private:
+  InputReader(std::shared_ptr<const std::string> file, std::shared_ptr<const std::string> dir,
+              YAML::Node node, std::string prefix,
+              std::shared_ptr<const std::map<std::string, std::string>> overrides);
+  std::shared_ptr<const std::string> file_, dir_;
+  YAML::Node node_;
+  std::string prefix_;
+  std::shared_ptr<const std::map<std::string, std::string>> overrides_;  // key -> "key=value"
+  std::set<std::string> known_;
+};
+
+// A YAML node as the text of a `--set key=value` value (flow style, one line).
+std::string YamlFlow(const YAML::Node& n);
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_INPUT_READER_H_
