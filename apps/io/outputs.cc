@@ -105,6 +105,13 @@ bool PrepareOutputDir(const std::string& dir) {
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw OutputError(dir + ": exists and is not a folder");
     if (access(dir.c_str(), W_OK | X_OK) != 0) throw OutputError(dir + ": folder is not writable");
+    // access() says yes to root everywhere; creating a file is the real test (procfs, sysfs,
+    // read-only mounts refuse it), so an unusable folder is refused before the flight.
+    const std::string probe = TempName((fs::path(dir) / "probe").string());
+    std::FILE* f = std::fopen(probe.c_str(), "wb");
+    if (f == nullptr) throw OutputError(dir + ": no file can be created in this folder");
+    std::fclose(f);
+    std::remove(probe.c_str());
     return false;
   }
   fs::create_directories(dir, ec);
