@@ -166,7 +166,7 @@ run_tests() {  # prints the first failed test's name, if any; returns ctest's st
 }
 first_failure() {
   local f=$build/Testing/Temporary/LastTestsFailed.log
-  if [[ -s $f ]]; then head -n1 "$f" | cut -d: -f2-; else echo "(timeout: killed after ${timeout_s} s)"; fi
+  if [[ -s $f ]]; then head -n1 "$f" | cut -d: -f2- | sed "s/  # GetParam().*//"; else echo "(timeout: killed after ${timeout_s} s)"; fi
 }
 
 t_start=$SECONDS
