@@ -16,12 +16,20 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
 find_package(Threads REQUIRED)
 
-# Source-tree locations the binaries use to find shipped models and scenarios.
+include(GNUInstallDirs)
+
+# The tests and benchmarks find the source tree through this compile definition. quadsim itself
+# compiles in no path: it finds its data at run time (apps/io/data_dir.h), from a build folder
+# through this file, which names the source tree.
 set(QUADSIM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+file(WRITE "${PROJECT_BINARY_DIR}/quadsim-source-dir" "${QUADSIM_SOURCE_DIR}\n")
 
 add_subdirectory(controller)
 add_subdirectory(plugin)
 add_subdirectory(apps)
+
+# cmake --install: binary, data, libraries, headers and the CMake package (cmake/install.cmake).
+include(cmake/install.cmake)
 
 if(QUADSIM_BUILD_TESTS)
   enable_testing()

@@ -23,7 +23,16 @@ add_library(quadsim_app STATIC ${QUADSIM_APP_SOURCES})
 target_include_directories(quadsim_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(quadsim_app PUBLIC quadsim_plugin quadsim_controller quadsim_render
                       yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
-target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
+# No path of this machine is compiled in: the installed data folder relative to the installed
+# binary, for apps/io/data_dir.cc.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}")
+  set(QUADSIM_RELATIVE_DATA_DIR "../share/quadsim")
+else()
+  file(RELATIVE_PATH QUADSIM_RELATIVE_DATA_DIR "/${CMAKE_INSTALL_BINDIR}"
+       "/${CMAKE_INSTALL_DATADIR}/quadsim")
+endif()
+target_compile_definitions(quadsim_app PRIVATE
+                           QUADSIM_RELATIVE_DATA_DIR="${QUADSIM_RELATIVE_DATA_DIR}")
 target_compile_options(quadsim_app PRIVATE -Wall -Wextra)
 
 add_executable(quadsim ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)

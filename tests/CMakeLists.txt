@@ -33,3 +33,17 @@ endif()
 quadsim_tests(controller quadsim_controller)
 quadsim_tests(plugin quadsim_plugin)
 quadsim_tests(apps quadsim_app)
+
+# The installed package (tests/install/test_install.sh): an install moved away from the build
+# runs shipped scenarios from its own share folder, and a project finds it with find_package.
+foreach(mode run consumer)
+  if(mode STREQUAL run)
+    set(name install_runs_without_source)
+  else()
+    set(name install_find_package)
+  endif()
+  add_test(NAME ${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${mode}
+                   ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS install)
+endforeach()

@@ -11,12 +11,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "apps/io/data_dir.h"
 #include "apps/io/input_reader.h"
 #include "controller/trajectory/trajectories.h"
-
-#ifndef QUADSIM_SOURCE_DIR
-#define QUADSIM_SOURCE_DIR "."
-#endif
 
 namespace quadsim {
 namespace {
@@ -147,9 +144,10 @@ WindConfig ReadWind(InputReader& parent, unsigned long long seed) {
 
 }  // namespace
 
-std::string DefaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml"; }
-std::string DefaultGainsPath() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/gains/thesis.yaml"; }
-std::string ScenarioDir() { return std::string(QUADSIM_SOURCE_DIR) + "/apps/scenarios"; }
+// Looked up at run time in the data folder (apps/io/data_dir.h): nothing is compiled in.
+std::string DefaultModelPath() { return DataDir() + "/models/quadrotor.xml"; }
+std::string DefaultGainsPath() { return DataDir() + "/apps/gains/thesis.yaml"; }
+std::string ScenarioDir() { return DataDir() + "/apps/scenarios"; }
 
 namespace {
 

@@ -75,11 +75,11 @@ struct Scenario {
   std::string resolved_yaml;
 };
 
-// The shipped default model (models/quadrotor.xml in the source tree).
+// The shipped default model, gains and scenario folder: models/quadrotor.xml,
+// apps/gains/thesis.yaml and apps/scenarios of the data folder (DataDir(), apps/io/data_dir.h:
+// $QUADSIM_DATA_DIR, the installed share/quadsim, or the source tree of a build folder).
 std::string DefaultModelPath();
-// The shipped default gains (apps/gains/thesis.yaml in the source tree).
 std::string DefaultGainsPath();
-// The folder of the shipped scenarios (apps/scenarios).
 std::string ScenarioDir();
 
 // Parses `path` and applies `overrides` ("key=value", key dotted like "video.fps", value a YAML
