@@ -84,7 +84,7 @@ int RunCompareCommand(CompareCliOptions o) {
               "chat tpsi", "peak w");
   for (const auto& r : runs) {
     const Flight& f = r.flight;
-    std::printf("  %-14s %6.1f %-9s", r.name.c_str(), r.mass, f.status.c_str());
+    std::printf("  %-14s %6.1f %-9s", r.name.c_str(), r.mass, ToString(f.status));
     for (int c = 0; c < kNumChannels; ++c) std::printf(" %8.4f", f.iae[c]);
     std::printf(" %9.4f %9.1f %9.3f %9.3f %9.3f %8.1f\n", f.iae_total(), f.chattering[0],
                 f.chattering[1], f.chattering[2], f.chattering[3], f.peak_rotor_speed);

@@ -42,7 +42,7 @@ void PrintProgress(const Progress& p) {
 
 // The end-of-run table on stderr (terminal only): status, IAE, rise/settling, rotors, outputs.
 void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::string>& files) {
-  std::fprintf(stderr, "\n%s: %s", s.name.c_str(), r.status.c_str());
+  std::fprintf(stderr, "\n%s: %s", s.name.c_str(), ToString(r.status));
   if (r.status_time >= 0) {
     std::fprintf(stderr, " at t = %.3f s (%s)", r.status_time,
                 r.metrics.value("status_reason", std::string()).c_str());
@@ -128,7 +128,7 @@ int RunCommand(const RunCliOptions& o) {
     return kExitBadInput;
   }
   if (show) std::fprintf(stderr, "\n");
-  if (r.status == "error") {
+  if (r.status == FlightStatus::kError) {
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", r.error.c_str());
     return kExitInternal;
@@ -149,9 +149,9 @@ int RunCommand(const RunCliOptions& o) {
     files.push_back(json);
     if (s.figures) {
       std::string note;
-      if (r.status != "ok") {
+      if (r.status != FlightStatus::kOk) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%s at t = %.3f s", r.status.c_str(), r.status_time);
+        std::snprintf(buf, sizeof buf, "%s at t = %.3f s", ToString(r.status), r.status_time);
         note = buf;
       }
       for (const auto& f : WriteFigures(dir, r.timeseries, s, note)) files.push_back(f);

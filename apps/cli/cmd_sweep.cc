@@ -101,7 +101,7 @@ int RunSweepCommand(const SweepCliOptions& o) {
       for (const auto& r : runs) {
         const Flight& f = r.flight;
         std::printf("  %-4d %-48s %-9s %9.4f %9.4f %9.4f %9.4f %10.1f\n", r.index,
-                    r.label.c_str(), f.status.c_str(), f.iae[0], f.iae[1], f.iae[2], f.iae[5],
+                    r.label.c_str(), ToString(f.status), f.iae[0], f.iae[1], f.iae[2], f.iae[5],
                     f.peak_rotor_speed);
       }
     }

@@ -34,7 +34,7 @@ void PrintEvaluation(const char* what, const TuneSpec& spec, const TuneEvaluatio
   std::printf("  %-22s J = %.6g\n", what, e.cost);
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
     const Flight& f = e.flights[s];
-    std::printf("    %-40s %-8s", spec.scenarios[s].label.c_str(), f.status.c_str());
+    std::printf("    %-40s %-8s", spec.scenarios[s].label.c_str(), ToString(f.status));
     if (f.ok()) {
       std::printf(" IAE");
       for (int c = 0; c < kNumChannels; ++c) std::printf(" %.4f", f.iae[c]);

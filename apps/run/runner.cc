@@ -18,7 +18,9 @@
 #include "apps/render/renderer.h"
 #include "apps/render/video.h"
 #include "controller/control/flight_loop.h"
+#include "controller/sim/flight.h"
 #include "controller/sim/metrics.h"
+#include "plugin/mujoco_plant.h"
 #include "plugin/quad_model.h"
 
 namespace quadsim {
@@ -126,31 +128,6 @@ std::unique_ptr<Disturbance> MakeWind(const Scenario& s) {
   return wind;
 }
 
-// Runs the flight loop inside mjcb_control, at every integrator stage.
-class LoopHook : public ControlHook {
- public:
-  LoopHook(const QuadModel* quad, const FlightLoop* loop) : quad_(quad), loop_(loop) {}
-
-  void Control(const mjModel*, mjData* d) override {
-    const State x = ReadState(*quad_, d);
-    const Eigen::Vector4d omega = ReadRotorSpeeds(*quad_, d);
-    const ActuatorCommand cmd = loop_->Compute(d->time, x, omega, capture_ ? &log_ : nullptr);
-    capture_ = false;
-    WriteCommand(*quad_, cmd, d);
-  }
-
-  // The next Control call (the first stage of the next mj_step) fills log().
-  void CaptureNext() { capture_ = true; }
-  bool captured() const { return !capture_; }
-  const FlightLog& log() const { return log_; }
-
- private:
-  const QuadModel* quad_;
-  const FlightLoop* loop_;
-  bool capture_ = false;
-  FlightLog log_;
-};
-
 // The time series is written once, front to back; on first touch every 4 KiB page is a fault,
 // which on a virtual machine cost ~50 us each here (0.1 s for a 20 s flight at 1 kHz, as much as
 // a third of the flight). Transparent huge pages (when the kernel offers them on request) make
@@ -231,7 +208,7 @@ void PutIfFinite(nlohmann::json* obj, const std::string& key, double v) {
 nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const RunResult& r,
                            const Airframe& plant, const Airframe& believed) {
   nlohmann::json j;
-  j["status"] = r.status;
+  j["status"] = ToString(r.status);
   if (r.status_time >= 0) {
     j["status_time"] = r.status_time;
   } else {
@@ -373,6 +350,23 @@ class Recorder {
   double mass_ = 0.0;
 };
 
+// Adapts a lambda to FlightObserver.
+template <typename Fn>
+class LambdaObserver : public FlightObserver {
+ public:
+  explicit LambdaObserver(Fn fn) : fn_(std::move(fn)) {}
+  void OnSample(const FlightSample& sample, long long k, bool last) override {
+    fn_(sample, k, last);
+  }
+
+ private:
+  Fn fn_;
+};
+template <typename Fn>
+LambdaObserver<Fn> RunObserver(Fn fn) {
+  return LambdaObserver<Fn>(std::move(fn));
+}
+
 }  // namespace
 
 int TimeSeries::Index(const std::string& name) const {
@@ -410,127 +404,57 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
 
   RunResult r;
   r.timeseries.columns = Columns();
-  mjData* d = nullptr;
   try {
-    const mjModel* m = quad->model();
-    d = mj_makeData(m);
-    if (d == nullptr) throw std::runtime_error("mj_makeData failed");
-    LoopHook hook(quad.get(), loop.get());
-    RunContext ctx;
-    ctx.quad = quad.get();
-    ctx.disturbance = wind.get();
-    ctx.hook = &hook;
-    AttachContext(d, &ctx);
-
-    State x0;
-    x0.p_W = s.initial.position;
-    x0.euler = s.initial.euler;
-    const Eigen::Vector4d omega0 =
-        s.initial.rotor_speeds ? *s.initial.rotor_speeds
-                               : Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
-    SetInitialState(*quad, x0, omega0, d);
-    loop->Reset();
-
-    MetricsConfig mc;
-    mc.omega_max = quad->airframe().omega_max;
-    MetricsAccumulator metrics(mc);
+    MujocoPlant plant(quad.get(), wind.get());
+    FlightSpec spec;
+    spec.duration = s.duration;
+    spec.dt = s.dt;
+    spec.x0.p_W = s.initial.position;
+    spec.x0.euler = s.initial.euler;
+    spec.omega0 = s.initial.rotor_speeds
+                      ? *s.initial.rotor_speeds
+                      : Eigen::Vector4d::Constant(quad->airframe().HoverSpeed());
+    spec.cancel = o.cancel;
 
     std::unique_ptr<Recorder> recorder;
     if (video) {
       recorder = std::make_unique<Recorder>(s, *quad, *loop, wind.get(), o);
       recorder->set_mass(quad->airframe().mass);
     }
-
     const long long n_steps = std::llround(s.duration / s.dt);
     // Rows every log_stride steps (log.rate), plus the last one; metrics use every step.
     const long long log_stride =
         std::max<long long>(1, std::llround(1.0 / (s.log_rate * s.dt)));
-    const bool ideal = quad->airframe().mode == ActuationMode::kIdeal;
     if (o.keep_timeseries) {
       r.timeseries.data.reserve((n_steps / log_stride + 2) * Columns().size());
       AdviseHugePages(r.timeseries.data.data(), r.timeseries.data.capacity() * sizeof(double));
     }
-    // Outcomes only the plant side sees: a MuJoCo instability warning (diverged), or the
-    // airframe sinking through the floor without ever lifting off (crashed: it cannot carry
-    // its weight; the shipped airframes' geoms do not collide, so the floor does not stop it,
-    // and the metrics' "Z < 0 after lift-off" never fires).
-    std::string plant_reason;
-    FlightStatus plant_status = FlightStatus::kOk;
-    double plant_time = -1.0;
-    constexpr double kBelowGround = 0.05;  // m, = the metrics' lift-off height
-    const int warn0 = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
-                      d->warning[mjWARN_BADQVEL].number;
     const long long progress_every = std::max<long long>(1, n_steps / 100);
-
-    r.setup_time = wall();  // model clone, mjData, controller, recorder: before the first step
-    for (long long k = 0; k <= n_steps; ++k) {
-      const double t = static_cast<double>(k) * s.dt;
-      d->time = t;  // no drift from repeated addition
-      FlightSample sample;
-      sample.t = t;
-      sample.x = ReadState(*quad, d);
-      sample.omega = ReadRotorSpeeds(*quad, d);
-      if (k < n_steps) {
-        loop->CommitStep(t, sample.x, sample.omega);
-        hook.CaptureNext();
-        mj_step(m, d);
-        if (!hook.captured()) throw std::runtime_error("mjcb_control was not called");
-        sample.log = hook.log();
-      } else {
-        // The final state: a first-stage evaluation without a commit (as SimulateAnalytic).
-        loop->Compute(t, sample.x, sample.omega, &sample.log);
-      }
-      if (ideal) {
-        // Ideal actuation: the speed the plant applies in this step's first stage (the row's
-        // T and tau are first-stage values too), sqrt(max(u_i, 0)), not clipped to Omega_max.
-        for (int i = 0; i < 4; ++i) {
-          sample.omega[i] = sample.log.u[i] > 0.0 ? std::sqrt(sample.log.u[i]) : 0.0;
-        }
-      }
-      metrics.Add(sample);  // every step, whatever the log rate
-      if (recorder && sample.x.AllFinite()) recorder->MaybeFrame(t, d, sample);
-      r.t_end = t;
-      const int warn = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
-                       d->warning[mjWARN_BADQVEL].number;
-      bool stop = false;
-      if (warn != warn0) {
-        plant_status = FlightStatus::kDiverged;
-        plant_reason = "MuJoCo reported an unstable simulation (bad qpos/qvel/qacc)";
-        plant_time = t;
-        stop = true;
-      } else if (sample.x.p_W.z() < -kBelowGround && metrics.status() == FlightStatus::kOk) {
-        plant_status = FlightStatus::kCrashed;
-        plant_reason = "sank below the ground (Z < -0.05 m) without lifting off";
-        plant_time = t;
-        stop = true;
-      }
-      if (metrics.status() != FlightStatus::kOk) stop = true;
-      if (o.cancel && o.cancel->load()) stop = true;
-      if (o.keep_timeseries && (k % log_stride == 0 || k == n_steps || stop)) {
+    auto observer = RunObserver([&](const FlightSample& sample, long long k, bool last) {
+      if (recorder && sample.x.AllFinite()) recorder->MaybeFrame(sample.t, plant.data(), sample);
+      if (o.keep_timeseries && (k % log_stride == 0 || last)) {
         const Eigen::Vector3d wind_a =
-            wind ? wind->Accel_W(t, sample.x.p_W) : Eigen::Vector3d::Zero();
+            wind ? wind->Accel_W(sample.t, sample.x.p_W) : Eigen::Vector3d::Zero();
         AppendRow(sample, wind_a, &r.timeseries.data);
       }
-      if (stop) break;
-      if (o.progress && k % progress_every == 0) {
-        Progress p{t, s.duration, recorder ? recorder->frames() : 0,
+      if (o.progress && !last && k % progress_every == 0) {
+        Progress p{sample.t, s.duration, recorder ? recorder->frames() : 0,
                    recorder ? recorder->total() : 0, wall()};
         o.progress(p);
       }
-    }
+    });
+
+    r.setup_time = wall();  // model clone, mjData, controller, recorder: before the first step
+    const FlightOutcome flight = Fly(&plant, loop.get(), spec, {&observer});
     if (recorder) {
       recorder->Finish();
       r.frames = recorder->frames();
     }
-    const MetricsResult mr = metrics.Finish();
-    r.status = ToString(mr.status);
+    const MetricsResult& mr = flight.metrics;
+    r.t_end = flight.t_end;
+    r.status = mr.status;
     r.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
-    MetricsResult mr_out = mr;
-    if (plant_status != FlightStatus::kOk && mr.status == FlightStatus::kOk) {
-      r.status = ToString(plant_status);
-      r.status_time = plant_time;
-      mr_out.status_reason = plant_reason;
-    }
+    r.flight = mr;
     for (int c = 0; c < kNumChannels; ++c) {
       r.iae[c] = mr.channel[c].iae;
       r.ise[c] = mr.channel[c].ise;
@@ -543,16 +467,15 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     r.real_time_factor = flight_wall > 0 ? r.t_end / flight_wall : 0.0;
     Airframe believed = quad->airframe();
     if (s.controller_mass) believed.mass = *s.controller_mass;
-    r.metrics = MetricsJson(s, mr_out, r, quad->airframe(), believed);
+    r.metrics = MetricsJson(s, mr, r, quad->airframe(), believed);
     if (o.progress) {
       Progress p{r.t_end, s.duration, r.frames, recorder ? recorder->total() : 0, r.wall_time};
       o.progress(p);
     }
   } catch (const std::exception& e) {
-    r.status = "error";
+    r.status = FlightStatus::kError;
     r.error = e.what();
   }
-  if (d != nullptr) mj_deleteData(d);
   return r;
 }
 

@@ -17,6 +17,7 @@
 
 #include "apps/io/scenario.h"
 #include "controller/control/flight_loop.h"
+#include "controller/sim/metrics.h"
 
 namespace quadsim {
 
@@ -55,9 +56,9 @@ struct RunOptions {
 using Channels = Eigen::Matrix<double, 6, 1>;
 
 struct RunResult {
-  std::string status = "ok";  // ok | diverged | crashed (docs/metrics.md); "error" if the run failed
+  FlightStatus status = FlightStatus::kOk;  // kError when the run failed (docs/metrics.md)
   double status_time = -1.0;  // s, when the status was set (-1 for ok)
-  std::string error;          // internal error message when status == "error"
+  std::string error;          // internal error message when status == kError
   double t_end = 0.0;         // s, simulated time reached
   Channels iae = Channels::Zero(), ise = Channels::Zero();
   Channels itae = Channels::Zero(), itse = Channels::Zero();
@@ -67,6 +68,7 @@ struct RunResult {
                                   // controller and video set-up, before the first step
   double real_time_factor = 0.0;  // simulated s per wall s of the flight (wall - setup)
   int frames = 0;                 // video frames written
+  MetricsResult flight;  // the typed metrics of the flight (status with every rule applied)
   // The full metrics.json content (docs/contracts.md), including the scenario echo.
   nlohmann::json metrics;
   TimeSeries timeseries;  // empty when !keep_timeseries
@@ -77,7 +79,7 @@ struct RunResult {
 void ValidateScenario(const Scenario& scenario);
 
 // Flies the scenario. Bad input throws ScenarioError; a MuJoCo error or other internal failure
-// gives status "error" with the message (the process is never killed). Flight outcomes
+// gives status kError with the message (the process is never killed). Flight outcomes
 // (diverged, crashed) are results, not errors.
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options = {});
 

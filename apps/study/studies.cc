@@ -19,7 +19,8 @@
 
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
-#include "controller/vehicle/analytic_plant.h"
+#include "controller/sim/analytic_flight_plant.h"
+#include "controller/sim/flight.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/metrics.h"
 #include "plugin/quad_model.h"
@@ -84,6 +85,44 @@ long long TraceStride(const Scenario& s, double trace_dt) {
   return std::max<long long>(1, std::llround(trace_dt / s.dt));
 }
 
+// The flight's metrics as the studies tabulate them.
+void FillMetrics(const MetricsResult& mr, Flight* f) {
+  f->status = mr.status;
+  f->status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
+  f->status_reason = mr.status_reason;
+  for (int c = 0; c < kNumChannels; ++c) {
+    f->iae[c] = mr.channel[c].iae;
+    f->ise[c] = mr.channel[c].ise;
+    f->itae[c] = mr.channel[c].itae;
+    f->itse[c] = mr.channel[c].itse;
+  }
+  f->chattering = mr.chattering;
+  f->peak_rotor_speed = mr.peak_omega.maxCoeff();
+  f->time_saturated = mr.time_saturated.maxCoeff();
+}
+
+// The study's view of a flight's samples: final error and the decimated trace.
+class StudyObserver : public FlightObserver {
+ public:
+  StudyObserver(const Scenario& s, const FlyOptions& o, Flight* f)
+      : f_(f), final_error_(o.final_error), trace_(o.trace_dt > 0.0),
+        stride_(trace_ ? TraceStride(s, o.trace_dt) : 1) {
+    fe_.t_from = s.duration * (1.0 - o.final_window);
+    if (trace_) f_->trace.columns = TraceColumns();
+  }
+  void OnSample(const FlightSample& sample, long long k, bool last) override {
+    if (final_error_) fe_.Add(sample.t, sample.x.p_W, sample.log.ref.p);
+    if (trace_ && (k % stride_ == 0 || last)) AppendTraceRow(sample, &f_->trace.data);
+  }
+  double final_error() const { return fe_.value; }
+
+ private:
+  Flight* f_;
+  bool final_error_, trace_;
+  long long stride_;
+  FinalErrorTracker fe_;
+};
+
 Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
   Flight f;
   f.duration = s.duration;
@@ -95,82 +134,21 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
     wind = s.wind.Make(&error);
     if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
   }
-  const AnalyticPlant plant(plant_af, wind.get());
-  MetricsConfig mc;
-  mc.omega_max = plant_af.omega_max;
-  MetricsAccumulator metrics(mc);
-  FinalErrorTracker fe;
-  fe.t_from = s.duration * (1.0 - o.final_window);
-  const bool trace = o.trace_dt > 0.0;
-  const long long stride = trace ? TraceStride(s, o.trace_dt) : 1;
-  if (trace) f.trace.columns = TraceColumns();
-
-  // The timing contract of controller/sim/simulate_analytic.h (and of the MuJoCo runner): commit at
-  // the start of each step, record the first stage, integrate with Compute at every stage.
-  PlantState x;
-  x.body.p_W = s.initial.position;
-  x.body.euler = s.initial.euler;
-  x.omega = s.initial.rotor_speeds ? *s.initial.rotor_speeds
-                                   : Eigen::Vector4d::Constant(plant_af.HoverSpeed());
-  loop->Reset();
-  const double dt = s.dt;
-  const long long n_steps = std::llround(s.duration / dt);
-  const bool ideal = plant_af.mode == ActuationMode::kIdeal;
-  constexpr double kBelowGround = 0.05;  // m, as apps/run/runner.cc
-  bool sank = false;
-  double sank_time = -1.0;
-  FlightSample sample;
-  for (long long k = 0; k <= n_steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (k < n_steps) loop->CommitStep(t, x.body, x.omega);
-    const ActuatorCommand c1 = loop->Compute(t, x.body, x.omega, &sample.log);
-    sample.t = t;
-    sample.x = x.body;
-    sample.omega = x.omega;
-    if (ideal) {
-      // As the MuJoCo runner logs it: the speed applied in this step's first stage.
-      for (int i = 0; i < 4; ++i) sample.omega[i] = c1.u[i] > 0.0 ? std::sqrt(c1.u[i]) : 0.0;
-    }
-    metrics.Add(sample);
-    // As the MuJoCo runner: sinking below the ground without lifting off is a crash.
-    if (metrics.status() == FlightStatus::kOk && sample.x.p_W.z() < -kBelowGround) {
-      sank = true;
-      sank_time = t;
-    }
-    if (o.final_error) fe.Add(t, sample.x.p_W, sample.log.ref.p);
-    if (trace && (k % stride == 0 || k == n_steps)) AppendTraceRow(sample, &f.trace.data);
-    f.t_end = t;
-    if (k == n_steps) break;
-    if (metrics.status() != FlightStatus::kOk || sank) break;
-    if (o.cancel && o.cancel->load()) break;
-    int stage = 0;
-    plant.StepRK4(
-        t, dt,
-        [&](double ts, const PlantState& xs) {
-          if (stage++ == 0 || o.zero_order_hold) return c1;
-          return loop->Compute(ts, xs.body, xs.omega, nullptr);
-        },
-        &x);
-  }
-  const MetricsResult mr = metrics.Finish();
-  f.status = ToString(mr.status);
-  f.status_time = std::isfinite(mr.status_time) ? mr.status_time : -1.0;
-  f.status_reason = mr.status_reason;
-  if (sank && mr.status == FlightStatus::kOk) {
-    f.status = ToString(FlightStatus::kCrashed);
-    f.status_time = sank_time;
-    f.status_reason = "sank below the ground (Z < -0.05 m) without lifting off";
-  }
-  for (int c = 0; c < kNumChannels; ++c) {
-    f.iae[c] = mr.channel[c].iae;
-    f.ise[c] = mr.channel[c].ise;
-    f.itae[c] = mr.channel[c].itae;
-    f.itse[c] = mr.channel[c].itse;
-  }
-  f.chattering = mr.chattering;
-  f.peak_rotor_speed = mr.peak_omega.maxCoeff();
-  f.time_saturated = mr.time_saturated.maxCoeff();
-  f.final_error = f.ok() && o.final_error ? fe.value : NAN;
+  AnalyticFlightPlant plant(plant_af, wind.get());
+  FlightSpec spec;
+  spec.duration = s.duration;
+  spec.dt = s.dt;
+  spec.x0.p_W = s.initial.position;
+  spec.x0.euler = s.initial.euler;
+  spec.omega0 = s.initial.rotor_speeds ? *s.initial.rotor_speeds
+                                       : Eigen::Vector4d::Constant(plant_af.HoverSpeed());
+  spec.zero_order_hold = o.zero_order_hold;
+  spec.cancel = o.cancel;
+  StudyObserver observer(s, o, &f);
+  const FlightOutcome out = Fly(&plant, loop.get(), spec, {&observer});
+  f.t_end = out.t_end;
+  FillMetrics(out.metrics, &f);
+  f.final_error = f.ok() && o.final_error ? observer.final_error() : NAN;
   return f;
 }
 
@@ -187,20 +165,9 @@ Flight FlyMujoco(const Scenario& s, const FlyOptions& o) {
   f.status = r.status;
   f.status_time = r.status_time;
   f.error = r.error;
-  if (r.status == "error") return f;
-  f.status_reason = r.metrics.value("status_reason", std::string());
+  if (r.status == FlightStatus::kError) return f;
   f.t_end = r.t_end;
-  f.iae = r.iae;
-  f.ise = r.ise;
-  f.itae = r.itae;
-  f.itse = r.itse;
-  const nlohmann::json& ch = r.metrics["chattering"];
-  f.chattering << ch.value("T", 0.0), ch.value("tau_phi", 0.0), ch.value("tau_theta", 0.0),
-      ch.value("tau_psi", 0.0);
-  f.peak_rotor_speed = r.peak_rotor_speed;
-  for (const auto& v : r.metrics["rotor"]["time_saturated"]) {
-    f.time_saturated = std::max(f.time_saturated, v.get<double>());
-  }
+  FillMetrics(r.flight, &f);
   const TimeSeries& ts = r.timeseries;
   if (ts.rows() == 0) return f;
   if (o.final_error) {
@@ -315,7 +282,7 @@ Flight Fly(const Scenario& s, const FlyOptions& o) {
     } catch (const std::exception& e) {
       f = Flight();
       f.duration = s.duration;
-      f.status = "error";
+      f.status = FlightStatus::kError;
       f.error = e.what();
     }
   } else {
@@ -331,7 +298,7 @@ Flight Fly(const Scenario& s, const FlyOptions& o) {
 
 nlohmann::json FlightJson(const Flight& f) {
   nlohmann::json j;
-  j["status"] = f.status;
+  j["status"] = ToString(f.status);
   j["status_time"] = f.status_time >= 0 ? nlohmann::json(f.status_time) : nlohmann::json();
   j["status_reason"] = f.status_reason;
   if (!f.error.empty()) j["error"] = f.error;

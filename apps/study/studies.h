@@ -62,10 +62,10 @@ struct FlyOptions {
 };
 
 struct Flight {
-  std::string status = "ok";  // ok | diverged | crashed | error
+  FlightStatus status = FlightStatus::kOk;  // kError: the run failed (see error)
   double status_time = -1.0;  // s, when the status was set (-1 for ok)
   std::string status_reason;  // e.g. "Z < 0" (empty for ok)
-  std::string error;          // internal error message when status == "error"
+  std::string error;          // internal error message when status == kError
   double duration = 0.0;      // s, the scenario's duration
   double t_end = 0.0;         // s, simulated time reached
   Channels iae = Channels::Zero(), ise = Channels::Zero();
@@ -80,13 +80,13 @@ struct Flight {
   double wall_time = 0.0;  // s
   TimeSeries trace;        // TraceColumns(), empty unless FlyOptions::trace_dt > 0
 
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return status == FlightStatus::kOk; }
   // Sum of the IAE of the six channels.
   double iae_total() const { return iae.sum(); }
 };
 
 // Flies `scenario` (mass, controller, gains, wind, actuation ... as resolved) on the chosen
-// plant. Bad input throws ScenarioError; internal failures give status "error". Thread-safe.
+// plant. Bad input throws ScenarioError; internal failures give status kError. Thread-safe.
 // On the analytic plant the run stops at the first non-ok status, as the MuJoCo runner does,
 // and starts from the scenario's initial state with the rotors at the scenario's initial
 // speeds (default: hover speed), like the runner.

@@ -164,7 +164,7 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const CompareRun& r) {
     const Flight& f = r.flight;
-    std::string status = f.status;
+    std::string status = ToString(f.status);
     if (!f.ok()) status += " at " + FormatFixed(f.status_time, 2) + " s";
     md << "| " << r.name << " | " << G10(r.mass) << " | " << status;
     for (int c = 0; c < kNumChannels; ++c) md << " | " << FormatFixed(f.iae[c], 4);
@@ -251,7 +251,7 @@ std::vector<std::string> WriteCompareOutputs(const std::string& dir, const Compa
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].flight.trace.rows() < 2) continue;
     std::string title = runs[i].name;
-    if (!runs[i].flight.ok()) title += " (" + runs[i].flight.status + ")";
+    if (!runs[i].flight.ok()) title += " (" + std::string(ToString(runs[i].flight.status)) + ")";
     if (runs[i].hold) {
       hold_full.push_back({title, &runs[i].flight.trace});
       if (runs[i].controller == "smc") smc_hold = &runs[i];
@@ -263,7 +263,7 @@ std::vector<std::string> WriteCompareOutputs(const std::string& dir, const Compa
     }
     if (runs[i].controller == "smc") {
       smc_masses.push_back({"SMC " + G10(runs[i].mass) + " kg" +
-                                (runs[i].flight.ok() ? "" : " (" + runs[i].flight.status + ")"),
+                                (runs[i].flight.ok() ? "" : " (" + std::string(ToString(runs[i].flight.status)) + ")"),
                             &coarse[i]});
     }
   }

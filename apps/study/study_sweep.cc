@@ -628,7 +628,7 @@ std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSp
         if (r->flight.trace.rows() < 2) continue;
         std::string title = overlay >= 0 ? what + " = " + r->values[overlay] : r->label;
         if (what == "mass") title += " kg";
-        if (!r->flight.ok()) title += " (" + r->flight.status + ")";
+        if (!r->flight.ok()) title += " (" + std::string(ToString(r->flight.status)) + ")";
         curves.push_back({title, &r->flight.trace});
       }
       if (curves.empty()) continue;
@@ -685,7 +685,7 @@ std::vector<std::string> WriteEnvelopeOutputs(const std::string& dir, const Swee
       if (!std::isnan(row.limit.first_fail) && std::abs(p.mass - row.limit.first_fail) < 1e-9) {
         const Flight& f = p.flight;
         why = f.ok() ? "final error " + FormatFixed(f.final_error, 3) + " m"
-                     : f.status + " at " + FormatFixed(f.status_time, 2) + " s (" +
+                     : std::string(ToString(f.status)) + " at " + FormatFixed(f.status_time, 2) + " s (" +
                            f.status_reason + ")";
       }
     }

@@ -29,7 +29,7 @@
 
 #include "controller/vehicle/airframe.h"
 #include "controller/vehicle/allocation.h"
-#include "controller/vehicle/analytic_plant.h"
+#include "controller/vehicle/actuator.h"
 #include "controller/control/controller.h"
 #include "controller/vehicle/state.h"
 #include "controller/trajectory/trajectory.h"

@@ -36,11 +36,26 @@ const char* ToString(FlightStatus status) {
       return "diverged";
     case FlightStatus::kCrashed:
       return "crashed";
+    case FlightStatus::kError:
+      return "error";
     case FlightStatus::kOk:
     default:
       return "ok";
   }
 }
+
+bool ParseFlightStatus(const std::string& text, FlightStatus* status) {
+  for (FlightStatus s : {FlightStatus::kOk, FlightStatus::kDiverged, FlightStatus::kCrashed,
+                         FlightStatus::kError}) {
+    if (text == ToString(s)) {
+      *status = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::ostream& operator<<(std::ostream& os, FlightStatus status) { return os << ToString(status); }
 
 const char* ChannelName(int channel) {
   static const char* kNames[kNumChannels] = {"x", "y", "z", "phi", "theta", "psi"};

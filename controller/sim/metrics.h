@@ -9,6 +9,7 @@
 #define QUADSIM_CONTROLLER_METRICS_H_
 
 #include <array>
+#include <ostream>
 #include <cmath>
 #include <vector>
 #include <string>
@@ -21,9 +22,14 @@
 
 namespace quadsim {
 
-enum class FlightStatus { kOk, kDiverged, kCrashed };
-// "ok" | "diverged" | "crashed".
+// How a flight ended (docs/metrics.md). kError is not a flight outcome but a run that could not
+// be completed (an internal failure); the metrics never set it.
+enum class FlightStatus { kOk, kDiverged, kCrashed, kError };
+// "ok" | "diverged" | "crashed" | "error": the text in metrics.json and the studies' tables.
 const char* ToString(FlightStatus status);
+// The inverse of ToString; false for any other text.
+bool ParseFlightStatus(const std::string& text, FlightStatus* status);
+std::ostream& operator<<(std::ostream& os, FlightStatus status);
 
 constexpr int kNumChannels = 6;
 // "x", "y", "z", "phi", "theta", "psi".

@@ -8,18 +8,12 @@
 
 #include <Eigen/Dense>
 
+#include "controller/vehicle/actuator.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/vehicle/state.h"
 #include "controller/wind/wind.h"
 
 namespace quadsim {
-
-// What the controller hands the plant, per rotor.
-//  ideal mode: u_i = s_i = Omega_i^2 [rad^2/s^2], applied as thrust K_T*s_i (may be negative);
-//  bldc mode:  u_i = motor voltage [V], clamped to [0, V_max].
-struct ActuatorCommand {
-  Eigen::Vector4d u = Eigen::Vector4d::Zero();
-};
 
 struct PlantState {
   State body;

@@ -19,7 +19,8 @@
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
 #include "controller/control/flight_loop.h"
-#include "controller/sim/simulate_analytic.h"
+#include "controller/sim/analytic_flight_plant.h"
+#include "controller/sim/flight.h"
 #include "plugin/quad_model.h"
 
 namespace quadsim {
@@ -96,7 +97,7 @@ void BM_Flight(benchmark::State& state) {
     const RunResult r = RunScenario(s, o);
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++flights;
-    if (r.status != "ok") state.SkipWithError(("flight status " + r.status).c_str());
+    if (r.status != FlightStatus::kOk) state.SkipWithError(ToString(r.status));
     benchmark::DoNotOptimize(r.iae[0]);
   }
   const double per = total / flights;
@@ -117,18 +118,17 @@ void BM_FlightAnalytic(benchmark::State& state) {
   cfg.trajectory_params = s.trajectory_params;
   std::string error;
   std::unique_ptr<FlightLoop> loop = FlightLoop::Create(cfg, &error);
-  AnalyticSimOptions opt;
-  opt.duration = kDuration;
-  opt.dt = kDt;
-  opt.record = false;
-  opt.omega0 = Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
-  State x0;
-  x0.euler = s.initial.euler;
+  FlightSpec spec;
+  spec.duration = kDuration;
+  spec.dt = kDt;
+  spec.omega0 = Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
+  spec.x0.euler = s.initial.euler;
+  AnalyticFlightPlant plant(cfg.airframe);
   double total = 0.0;
   long flights = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const AnalyticSimResult r = SimulateAnalytic(cfg.airframe, loop.get(), x0, opt);
+    const FlightOutcome r = Fly(&plant, loop.get(), spec);
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++flights;
     benchmark::DoNotOptimize(r.metrics.channel[0].iae);

@@ -196,8 +196,8 @@ void BM_Flight20s(benchmark::State& state) {
     o.keep_timeseries = true;  // as quadsim run does
     if (video) o.video_path = mp4;
     const RunResult r = RunScenario(s, o);
-    if (r.status != "ok") {
-      state.SkipWithError(("flight: " + r.status + " " + r.error).c_str());
+    if (r.status != FlightStatus::kOk) {
+      state.SkipWithError(("flight: " + std::string(ToString(r.status)) + " " + r.error).c_str());
       break;
     }
     cpu = ProcessCpu() - cpu0;

@@ -1,5 +1,5 @@
 // The closed loop on two plants: the same scenario flown by RunScenario (MuJoCo plant, the flight
-// loop in mjcb_control at every RK4 stage) and by SimulateAnalytic (the analytic plant (3.40),
+// loop in mjcb_control at every RK4 stage) and by the flight engine on the analytic plant ( (3.40),
 // same FlightLoop, same calling contract) must agree; the SMC and BSC baselines fly the circle;
 // the thesis gains in bldc mode are measured (docs/actuation.md says they diverge).
 #include <cmath>
@@ -12,7 +12,8 @@
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
 #include "controller/control/flight_loop.h"
-#include "controller/sim/simulate_analytic.h"
+#include "controller/sim/analytic_flight_plant.h"
+#include "controller/sim/flight.h"
 #include "plugin/quad_model.h"
 
 namespace quadsim {
@@ -35,7 +36,7 @@ RunResult FlyMujoco(const Scenario& s, bool keep = false) {
 
 // The scenario on the analytic plant: the airframe the MJCF gives (mass override applied), the
 // same controller, gains, trajectory, initial state and rotor speeds as RunScenario.
-AnalyticSimResult FlyAnalytic(const Scenario& s) {
+FlightOutcome FlyAnalytic(const Scenario& s) {
   InstallCallbacks();
   std::unique_ptr<QuadModel> quad = QuadModel::Load(s.model);
   if (s.mass) quad->SetMass(*s.mass);
@@ -51,25 +52,23 @@ AnalyticSimResult FlyAnalytic(const Scenario& s) {
   std::string error;
   std::unique_ptr<FlightLoop> loop = FlightLoop::Create(cfg, &error);
   EXPECT_TRUE(loop) << error;
-  AnalyticSimOptions opt;
-  opt.duration = s.duration;
-  opt.dt = s.dt;
-  opt.record = false;
-  opt.omega0 = s.initial.rotor_speeds ? *s.initial.rotor_speeds
-                                      : Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
-  opt.metrics.omega_max = cfg.airframe.omega_max;
-  State x0;
-  x0.p_W = s.initial.position;
-  x0.euler = s.initial.euler;
-  return SimulateAnalytic(cfg.airframe, loop.get(), x0, opt);
+  FlightSpec spec;
+  spec.duration = s.duration;
+  spec.dt = s.dt;
+  spec.omega0 = s.initial.rotor_speeds ? *s.initial.rotor_speeds
+                                       : Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
+  spec.x0.p_W = s.initial.position;
+  spec.x0.euler = s.initial.euler;
+  AnalyticFlightPlant plant(cfg.airframe);
+  return Fly(&plant, loop.get(), spec);
 }
 
 void ExpectPlantsAgree(const std::string& name) {
   SCOPED_TRACE(name);
   const Scenario s = Load(name);
   const RunResult m = FlyMujoco(s);
-  const AnalyticSimResult a = FlyAnalytic(s);
-  ASSERT_EQ(m.status, "ok") << m.error;
+  const FlightOutcome a = FlyAnalytic(s);
+  ASSERT_EQ(m.status, FlightStatus::kOk) << m.error;
   ASSERT_EQ(a.metrics.status, FlightStatus::kOk);
   // issue 3: the IAE of X, Y, Z on the two plants within 0.5 %. (The plants are independent
   // integrations of the same equations; the plugin tests put open-loop trajectories < 1e-6 m
@@ -91,7 +90,7 @@ void ExpectBaselineFliesTheCircle(const std::string& law) {
                                      "gains=" + SourcePath("apps/gains/" + law + ".yaml"),
                                      "mass=1.5"});
   const RunResult r = FlyMujoco(s, /*keep=*/true);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
   EXPECT_DOUBLE_EQ(r.t_end, 50.0);
   // bounded error: after the 10 s take-off transient, the position error stays below 0.1 m
   // (a fifth of the circle's radius) on every axis
@@ -118,10 +117,10 @@ TEST(ClosedLoop, ThesisGainsInBldcModeAreMeasured) {
   // finish with a flight status and time (not an internal error) and the same on both plants.
   const Scenario s = Load("circle", {"actuation=bldc", "duration=10"});
   const RunResult m = FlyMujoco(s, /*keep=*/true);
-  ASSERT_NE(m.status, "error") << m.error;
-  const AnalyticSimResult a = FlyAnalytic(s);
+  ASSERT_NE(m.status, FlightStatus::kError) << m.error;
+  const FlightOutcome a = FlyAnalytic(s);
   std::printf("[ bldc ] MuJoCo: status %s at t = %.3f s (%s); analytic: %s at %.3f s (%s)\n",
-              m.status.c_str(), m.status_time,
+              ToString(m.status), m.status_time,
               m.metrics.value("status_reason", std::string()).c_str(),
               ToString(a.metrics.status), a.metrics.status_time, a.metrics.status_reason.c_str());
   // how much of the flight the motor voltages sat at a bound (0 or V_max)
@@ -142,7 +141,7 @@ TEST(ClosedLoop, ThesisGainsInBldcModeAreMeasured) {
   std::printf("[ bldc ] a motor voltage at 0 or V_max (%.1f V) in %.1f %% of the samples, first "
               "at t = %.3f s; peak rotor speed %.1f rad/s\n",
               v_max, t.empty() ? 0.0 : 100.0 * sat / t.size(), first_sat, m.peak_rotor_speed);
-  EXPECT_EQ(m.status, ToString(a.metrics.status));
+  EXPECT_EQ(m.status, a.metrics.status);
 }
 
 }  // namespace

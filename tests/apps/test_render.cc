@@ -95,7 +95,7 @@ TEST(RenderVideo, ShortScenarioMp4HasExpectedStreamFramesAndPng) {
   o.video_path = (dir / "video.mp4").string();
   o.last_frame_path = (dir / "last_frame.png").string();
   const RunResult r = RunScenario(s, o);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
   // 1.5 s at 20 frames/s: frames at t = 0, 0.05, ..., 1.45 s
   const int expected_frames = 30;
   EXPECT_EQ(r.frames, expected_frames);
@@ -160,7 +160,7 @@ TEST(RenderVideo, DisabledVideoWritesNothing) {
   o.video_path = (dir / "video.mp4").string();
   o.last_frame_path = (dir / "last_frame.png").string();
   const RunResult r = RunScenario(s, o);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
   EXPECT_EQ(r.frames, 0);
   EXPECT_TRUE(fs::is_empty(dir));
   fs::remove_all(dir);

@@ -33,7 +33,7 @@ TEST(Compare, TableFiguresAndChatteringIndex) {
   std::vector<CompareRun> runs = PrepareCompare(spec);
   ASSERT_EQ(runs.size(), 7u);
   RunCompare(&runs, spec, 2);
-  for (const auto& r : runs) EXPECT_EQ(r.flight.status, "ok") << r.name;
+  for (const auto& r : runs) EXPECT_EQ(r.flight.status, FlightStatus::kOk) << r.name;
   const Flight& bsmc_hold = runs[4].flight;
   const Flight& smc_hold = runs[5].flight;
   const Flight& bsc_hold = runs[6].flight;

@@ -97,7 +97,7 @@ TEST_F(SweepTest, OneAndTwoThreadsGiveIdenticalTables) {
   EXPECT_EQ(line.rfind("run,label,mass,wind,controller,actuation,seed,status,status_time", 0), 0u);
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 8);
-  EXPECT_EQ(one[0].flight.status, "ok");  // the thesis gains fly the ideal circle at 1.5 kg
+  EXPECT_EQ(one[0].flight.status, FlightStatus::kOk);  // the thesis gains fly the ideal circle at 1.5 kg
   for (std::size_t i = 0; i < one.size(); ++i) {
     EXPECT_EQ(one[i].flight.status, two[i].flight.status) << one[i].label;
     EXPECT_EQ(one[i].flight.iae, two[i].flight.iae) << one[i].label;

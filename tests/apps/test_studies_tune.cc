@@ -1,5 +1,5 @@
 // quadsim tune (apps/study/study_tune.h) and the study flights it uses (apps/study/studies.h): the analytic
-// study plant against SimulateAnalytic and the MuJoCo runner, reproducibility for any thread
+// study plant against the timing contract and the MuJoCo runner, reproducibility for any thread
 // count, the gains file round trip, and bad tune files.
 #include <cmath>
 #include <filesystem>
@@ -14,7 +14,8 @@
 #include "apps/study/studies.h"
 #include "apps/study/study_tune.h"
 #include "controller/control/flight_loop.h"
-#include "controller/sim/simulate_analytic.h"
+#include "controller/sim/metrics.h"
+#include "controller/vehicle/analytic_plant.h"
 
 namespace quadsim {
 namespace {
@@ -56,28 +57,48 @@ class TuneFileTest : public ::testing::Test {
 };
 
 // GIVEN the thesis circle at 1.5 kg, 5 s
-// THEN the study's analytic flight equals SimulateAnalytic (same loop, plant and timing
-// contract) to 1e-12 relative: the only difference allowed is none, up to summation order.
-TEST(StudyFly, AnalyticMatchesSimulateAnalytic) {
+// THEN the study's analytic flight (the flight engine, controller/sim/flight.h) equals the timing
+// contract of controller/control/flight_loop.h written out here by hand on AnalyticPlant::StepRK4
+// (commit at the start of each step, Compute at every RK4 stage, the first stage's log recorded,
+// ideal rotor speeds as sqrt(u) of the first stage) to 1e-12 relative: the same arithmetic.
+TEST(StudyFly, AnalyticFollowsTheTimingContract) {
   const Scenario s = LoadScenario(Circle(), {"duration=5"});
   FlyOptions o;
   o.plant = StudyPlant::kAnalytic;
   const Flight f = Fly(s, o);
-  ASSERT_EQ(f.status, "ok");
+  ASSERT_EQ(f.status, FlightStatus::kOk);
 
   const Airframe airframe = StudyPlantAirframe(s);  // what the MJCF says, mass 1.5 kg
   const std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, airframe);  // as the runner does
-  State x0;
-  x0.euler = s.initial.euler;
-  AnalyticSimOptions ao;
-  ao.duration = 5.0;
-  ao.record = false;
-  ao.omega0 = Eigen::Vector4d::Constant(airframe.HoverSpeed());
-  const AnalyticSimResult ref = SimulateAnalytic(airframe, loop.get(), x0, ao);
-  for (int c = 0; c < 6; ++c) {
-    EXPECT_NEAR(f.iae[c], ref.metrics.channel[c].iae, 1e-12 * (1 + ref.metrics.channel[c].iae))
-        << "channel " << c;
+  const AnalyticPlant plant(airframe);
+  PlantState x;
+  x.body.euler = s.initial.euler;
+  x.omega = Eigen::Vector4d::Constant(airframe.HoverSpeed());
+  loop->Reset();
+  MetricsConfig mc;
+  mc.omega_max = airframe.omega_max;
+  MetricsAccumulator metrics(mc);
+  const long n = std::lround(5.0 / s.dt);
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * s.dt;
+    if (k < n) loop->CommitStep(t, x.body, x.omega);
+    FlightSample sample;
+    sample.t = t;
+    sample.x = x.body;
+    const ActuatorCommand c1 = loop->Compute(t, x.body, x.omega, &sample.log);
+    for (int i = 0; i < 4; ++i) sample.omega[i] = std::sqrt(std::max(c1.u[i], 0.0));
+    metrics.Add(sample);
+    if (k == n) break;
+    plant.StepRK4(
+        t, s.dt,
+        [&](double ts, const PlantState& xs) { return loop->Compute(ts, xs.body, xs.omega, nullptr); },
+        &x);
   }
+  const MetricsResult ref = metrics.Finish();
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_NEAR(f.iae[c], ref.channel[c].iae, 1e-12 * (1 + ref.channel[c].iae)) << "channel " << c;
+  }
+  EXPECT_NEAR(f.peak_rotor_speed, ref.peak_omega.maxCoeff(), 1e-9);
 }
 
 // GIVEN the thesis circle, 5 s, on both plants
@@ -92,8 +113,8 @@ TEST(StudyFly, AnalyticAgreesWithMujoco) {
   const Flight m = Fly(s, o);
   o.plant = StudyPlant::kAnalytic;
   const Flight a = Fly(s, o);
-  ASSERT_EQ(m.status, "ok");
-  ASSERT_EQ(a.status, "ok");
+  ASSERT_EQ(m.status, FlightStatus::kOk);
+  ASSERT_EQ(a.status, FlightStatus::kOk);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.iae[c], m.iae[c], 5e-3 * m.iae[c]) << "channel " << c;
   EXPECT_EQ(a.trace.columns, TraceColumns());
   EXPECT_EQ(m.trace.columns, TraceColumns());
@@ -113,13 +134,13 @@ TEST(TuneCost, FailuresCostMoreTheEarlierTheyFail) {
   ok.iae << 1, 2, 3, 0.1, 0.2, 0.3;
   EXPECT_DOUBLE_EQ(FlightCost(spec, ok), 6.6);
   Flight early = ok, late = ok;
-  early.status = late.status = "diverged";
+  early.status = late.status = FlightStatus::kDiverged;
   early.status_time = 2;
   late.status_time = 15;
   EXPECT_DOUBLE_EQ(FlightCost(spec, early), 1900);
   EXPECT_DOUBLE_EQ(FlightCost(spec, late), 1250);
   Flight error = ok;
-  error.status = "error";
+  error.status = FlightStatus::kError;
   EXPECT_DOUBLE_EQ(FlightCost(spec, error), 2000);
 }
 

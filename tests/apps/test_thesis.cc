@@ -29,7 +29,7 @@ RunResult Fly(const std::string& name, std::vector<std::string> overrides = {}) 
   RunOptions o;
   o.keep_timeseries = false;
   RunResult r = RunScenario(s, o);
-  EXPECT_EQ(r.status, "ok") << name << ": " << r.error;
+  EXPECT_EQ(r.status, FlightStatus::kOk) << name << ": " << r.error;
   return r;
 }
 

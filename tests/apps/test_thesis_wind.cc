@@ -41,7 +41,7 @@ TEST_P(ThesisWindTest, Table54XAndZWithinThreePercent) {
       {std::string("wind={type: gust, amplitude: ") + c.amplitude + ", omega: 0.05}"});
   // THEN it flies the whole 50 s and X and Z IAE are within the issue's 3 % of the thesis
   // (docs/reproduction.md's fit is 2 %; 3 % is the tolerance every thesis number gets in issue 3).
-  ASSERT_EQ(r.status, "ok") << "status time " << r.status_time;
+  ASSERT_EQ(r.status, FlightStatus::kOk) << "status time " << r.status_time;
   EXPECT_NEAR(r.iae[0], c.iae_x, 0.03 * c.iae_x);
   EXPECT_NEAR(r.iae[2], c.iae_z, 0.03 * c.iae_z);
   // Y is recorded for the README, not asserted (see the file comment).
@@ -61,7 +61,7 @@ TEST(ThesisWindLimit, TwelveKilogramsFlyUnderTheLargestGustThirteenCrash) {
   // Thesis §5.4.3: with the largest gust (|D| <= 2, 3, 5 m/s^2) the BSMC carries up to 12 kg.
   const std::string gust = "wind={type: gust, amplitude: [2, 3, 5], omega: 0.1}";
   const RunResult at12 = FlyCircle({gust, "mass=12"});
-  EXPECT_EQ(at12.status, "ok");
+  EXPECT_EQ(at12.status, FlightStatus::kOk);
   // 12 kg still tracks: the position error stays within the thesis's Table 5-4 scale (IAE X, Y of
   // a few metre-seconds over 50 s, i.e. a mean error below 0.1 m).
   EXPECT_LT(at12.iae[0] / 50.0, 0.1);
@@ -69,7 +69,7 @@ TEST(ThesisWindLimit, TwelveKilogramsFlyUnderTheLargestGustThirteenCrash) {
   // 13 kg does not: it falls. Physics, not tuning: the (4.53) thrust limit 4·K_T·Ω_max² = 188.5 N
   // is above m·(g + 5) = 177.7 N at 12 kg but below it (192.5 N) at 13 kg.
   const RunResult at13 = FlyCircle({gust, "mass=13"});
-  EXPECT_EQ(at13.status, "crashed");
+  EXPECT_EQ(at13.status, FlightStatus::kCrashed);
 }
 
 }  // namespace

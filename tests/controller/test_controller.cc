@@ -22,7 +22,8 @@
 #include "controller/control/desired_angles.h"
 #include "controller/control/flight_loop.h"
 #include "controller/control/gains.h"
-#include "controller/sim/simulate_analytic.h"
+#include "controller/sim/analytic_flight_plant.h"
+#include "controller/sim/flight.h"
 #include "controller/trajectory/trajectories.h"
 
 namespace quadsim {
@@ -563,11 +564,14 @@ Flight FlyAnalytic(const std::string& trajectory, const ParamMap& traj_params, c
   std::string error;
   auto loop = FlightLoop::Create(cfg, &error);
   EXPECT_TRUE(loop) << error;
-  AnalyticSimOptions opt;
-  opt.duration = duration;
-  opt.omega0 = Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
-  AnalyticSimResult r = SimulateAnalytic(cfg.airframe, loop.get(), x0, opt);
-  return {std::move(r.samples), r.metrics};
+  FlightSpec spec;
+  spec.duration = duration;
+  spec.x0 = x0;
+  spec.omega0 = Eigen::Vector4d::Constant(cfg.airframe.HoverSpeed());
+  AnalyticFlightPlant plant(cfg.airframe);
+  SampleRecorder rec;
+  const FlightOutcome out = Fly(&plant, loop.get(), spec, {&rec});
+  return {std::move(rec.samples), out.metrics};
 }
 
 // Closed-form solution of delta_dot = -h delta - mu sw(delta) with sw = sat(delta / phi_b)

@@ -1,0 +1,55 @@
+#include "plugin/mujoco_plant.h"
+
+#include <stdexcept>
+
+namespace quadsim {
+
+MujocoPlant::MujocoPlant(const QuadModel* quad, const Disturbance* wind) : quad_(quad) {
+  InstallCallbacks();
+  d_ = mj_makeData(quad_->model());
+  if (d_ == nullptr) throw ModelError(quad_->name() + ": mj_makeData failed");
+  ctx_.quad = quad_;
+  ctx_.disturbance = wind;
+  ctx_.hook = this;
+  AttachContext(d_, &ctx_);
+}
+
+MujocoPlant::~MujocoPlant() {
+  if (d_ != nullptr) mj_deleteData(d_);
+}
+
+void MujocoPlant::Reset(const State& x, const Eigen::Vector4d& omega) {
+  SetInitialState(*quad_, x, omega, d_);
+  warnings0_ = Warnings();
+}
+
+void MujocoPlant::Step(double t, double dt, StageControl* control) {
+  if (dt != quad_->model()->opt.timestep) {
+    throw std::runtime_error("MujocoPlant: step " + std::to_string(dt) +
+                             " s differs from the model's timestep");
+  }
+  d_->time = t;
+  control_ = control;
+  mj_step(quad_->model(), d_);
+  control_ = nullptr;
+}
+
+void MujocoPlant::Control(const mjModel*, mjData* d) {
+  if (control_ == nullptr) return;  // mj_forward outside Step: keep the last command
+  const ActuatorCommand cmd =
+      control_->AtStage(d->time, ReadState(*quad_, d), ReadRotorSpeeds(*quad_, d));
+  WriteCommand(*quad_, cmd, d);
+}
+
+int MujocoPlant::Warnings() const {
+  return d_->warning[mjWARN_BADQACC].number + d_->warning[mjWARN_BADQPOS].number +
+         d_->warning[mjWARN_BADQVEL].number;
+}
+
+bool MujocoPlant::Unstable(std::string* reason) const {
+  if (Warnings() == warnings0_) return false;
+  *reason = "MuJoCo reported an unstable simulation (bad qpos/qvel/qacc)";
+  return true;
+}
+
+}  // namespace quadsim

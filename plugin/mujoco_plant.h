@@ -1,0 +1,54 @@
+// MuJoCo with quadsim's callbacks behind the flight engine's Plant interface
+// (controller/sim/plant.h). The only place outside tests/ that calls mj_step.
+//
+// Thread safety: each MujocoPlant owns its mjData; many may step at once in threads (the
+// callbacks find their run through mjData userdata, see plugin/README.md).
+#ifndef QUADSIM_PLUGIN_MUJOCO_PLANT_H_
+#define QUADSIM_PLUGIN_MUJOCO_PLANT_H_
+
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "controller/sim/plant.h"
+#include "controller/wind/wind.h"
+#include "plugin/quad_model.h"
+
+namespace quadsim {
+
+class MujocoPlant : public Plant, private ControlHook {
+ public:
+  // `quad` (the model as flown: mass, mode, integrator, timestep set) and `wind` (may be null)
+  // must outlive the plant. Installs the callbacks. Throws ModelError if mjData cannot be made.
+  MujocoPlant(const QuadModel* quad, const Disturbance* wind);
+  ~MujocoPlant() override;
+  MujocoPlant(const MujocoPlant&) = delete;
+  MujocoPlant& operator=(const MujocoPlant&) = delete;
+
+  const Airframe& airframe() const override { return quad_->airframe(); }
+  void Reset(const State& x, const Eigen::Vector4d& omega) override;
+  State state() const override { return ReadState(*quad_, d_); }
+  Eigen::Vector4d rotor_speeds() const override { return ReadRotorSpeeds(*quad_, d_); }
+  // d->time = t, then one mj_step (dt must be the model's timestep); mjcb_control calls
+  // control->AtStage at every stage of the model's integrator.
+  void Step(double t, double dt, StageControl* control) override;
+  // MuJoCo's own instability warnings (bad qpos/qvel/qacc) since Reset.
+  bool Unstable(std::string* reason) const override;
+
+  const mjModel* model() const { return quad_->model(); }
+  mjData* data() { return d_; }
+
+ private:
+  void Control(const mjModel* m, mjData* d) override;
+  int Warnings() const;
+
+  const QuadModel* quad_;
+  RunContext ctx_;
+  mjData* d_ = nullptr;
+  StageControl* control_ = nullptr;
+  int warnings0_ = 0;
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_PLUGIN_MUJOCO_PLANT_H_
