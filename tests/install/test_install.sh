@@ -57,8 +57,14 @@ PY
   echo "test_install: the moved install ran setpoint, x_airframe and compare from $share"
   ;;
 consumer)
+  # The consumer is compiled and linked with the build's own flags, so that the libraries of an
+  # instrumented build (scripts/sanitize.sh) link into it.
+  cache=$build/CMakeCache.txt
+  cxxflags=$(sed -n 's/^CMAKE_CXX_FLAGS:[A-Z]*=//p' "$cache")
+  ldflags=$(sed -n 's/^CMAKE_EXE_LINKER_FLAGS:[A-Z]*=//p' "$cache")
   "$cmake" -S "$src/tests/install/consumer" -B "$tmp/consumer" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_PREFIX_PATH="$tmp/stage" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >/dev/null \
+      -DCMAKE_PREFIX_PATH="$tmp/stage" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+      -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" >/dev/null \
       || fail "configure failed"
   grep -q "^quadsim_DIR:PATH=$tmp/stage/" "$tmp/consumer/CMakeCache.txt" \
       || fail "find_package(quadsim) did not use the installed package"
