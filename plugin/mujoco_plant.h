@@ -12,6 +12,7 @@
 
 #include "controller/sim/plant.h"
 #include "controller/wind/wind.h"
+#include "plugin/mujoco_scope.h"
 #include "plugin/quad_model.h"
 
 namespace quadsim {
@@ -42,6 +43,7 @@ class MujocoPlant : public Plant, private ControlHook {
   void Control(const mjModel* m, mjData* d) override;
   int Warnings() const;
 
+  MujocoScope scope_;  // quadsim's MuJoCo handlers for the plant's whole life
   const QuadModel* quad_;
   RunContext ctx_;
   mjData* d_ = nullptr;

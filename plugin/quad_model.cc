@@ -1,11 +1,6 @@
-// The quadsim plugin: QuadModel (load, validate, Airframe) and the MuJoCo 2.2.2 global callbacks.
-//
-// Design (see plugin/README.md):
-//  - Refresh() copies every parameter the callbacks need into the rotor actuators' prm arrays,
-//    each tagged with kMagic in slot 9. The callbacks read only those arrays, mjData and the
-//    RunContext pointer in d->userdata[0], so they are thread-safe and fast, and they do
-//    nothing for actuators/models without the tag.
-//  - Per-run state lives only in mjData (act = rotor speeds in bldc mode).
+// QuadModel: load, validate, read the Airframe, and write every parameter the callbacks
+// (plugin/callbacks.cc) need into the rotor actuators' prm arrays (plugin/rotor_params.h).
+// Per-run state lives only in mjData (act = rotor speeds in bldc mode).
 #include "plugin/quad_model.h"
 
 #include <algorithm>
@@ -15,123 +10,14 @@
 #include <mutex>
 #include <sstream>
 
+#include "plugin/rotor_params.h"
+
 namespace quadsim {
 namespace {
 
-// Marker in slot 9 of dynprm/gainprm/biasprm of a quadsim rotor actuator. An arbitrary value no
-// hand-written MJCF would use.
-constexpr double kMagic = 7.31e7 + 0.0271828;
-constexpr int kSlotMagic = 9;
-
-// actuator_dynprm layout of a rotor.
-constexpr int kDynA0 = 0, kDynA1 = 1, kDynA2 = 2, kDynD = 3, kDynVMax = 4, kDynOmegaMax = 5,
-              kDynMode = 6;
-// actuator_gainprm layout of a rotor (the gain itself is 0: the bias carries the force).
-constexpr int kGainIndex = 0, kGainBody = 1, kGainDof = 2, kGainJr = 3, kGainAct0 = 4,
-              kGainYawSign = 8;
-// actuator_biasprm layout of a rotor.
-constexpr int kBiasKt = 0, kBiasMode = 1;
+using namespace rotor_params;  // NOLINT: the layout constants
 
 constexpr const char* kRotorNames[4] = {"rotor1", "rotor2", "rotor3", "rotor4"};
-
-inline bool IsRotor(const mjtNum* prm) { return prm[kSlotMagic] == kMagic; }
-
-// Rotor i's speed [rad/s] for the gyroscopic term: bldc the state, ideal sqrt(max(ctrl, 0)).
-inline mjtNum RotorSpeed(const mjModel* m, const mjData* d, int act_id, bool bldc) {
-  if (bldc) return d->act[act_id - (m->nu - m->na)];
-  const mjtNum s = d->ctrl[act_id];
-  return s > 0 ? std::sqrt(s) : 0.0;
-}
-
-// The actuator carrying rotor index 0 of a quadsim model, or -1.
-inline int HeaderActuator(const mjModel* m) {
-  for (int i = 0; i < m->nu; ++i) {
-    const mjtNum* g = m->actuator_gainprm + i * mjNGAIN;
-    if (IsRotor(g) && g[kGainIndex] == 0.0) return i;
-  }
-  return -1;
-}
-
-inline RunContext* ContextOf(const mjModel* m, const mjData* d) {
-  if (m->nuserdata < 1) return nullptr;
-  return GetContext(d);
-}
-
-// mjcb_act_dyn: bldc (3.42), V clamped to [0, V_max], projected so Omega stays in [0, Omega_max].
-mjtNum ActDyn(const mjModel* m, const mjData* d, int id) {
-  const mjtNum* p = m->actuator_dynprm + id * mjNDYN;
-  if (!IsRotor(p) || p[kDynMode] < 0.5) return 0.0;
-  const mjtNum omega = d->act[id - (m->nu - m->na)];
-  const mjtNum v = std::min(std::max(d->ctrl[id], 0.0), p[kDynVMax]);
-  mjtNum wd = -(p[kDynA0] + p[kDynA1] * omega + p[kDynA2] * omega * omega) + p[kDynD] * v;
-  if (omega >= p[kDynOmegaMax] && wd > 0.0) wd = 0.0;
-  if (omega <= 0.0 && wd < 0.0) wd = 0.0;
-  return wd;
-}
-
-// mjcb_act_gain: rotors have gain 0 (force = bias). Unknown actuators: 0.
-mjtNum ActGain(const mjModel*, const mjData*, int) { return 0.0; }
-
-// mjcb_act_bias: the rotor force [N] along the site z axis: K_T*Omega^2 (bldc) or K_T*s (ideal).
-mjtNum ActBias(const mjModel* m, const mjData* d, int id) {
-  const mjtNum* p = m->actuator_biasprm + id * mjNBIAS;
-  if (!IsRotor(p)) return 0.0;
-  if (p[kBiasMode] > 0.5) {
-    const mjtNum omega = d->act[id - (m->nu - m->na)];
-    return p[kBiasKt] * omega * omega;
-  }
-  return p[kBiasKt] * d->ctrl[id];
-}
-
-// mjcb_passive: rotor gyroscopic torque (3.26) on the free joint's (body-frame) angular dofs and
-// the wind force m*D at the subtree COM.
-void Passive(const mjModel* m, mjData* d) {
-  const int h = HeaderActuator(m);
-  if (h < 0) return;
-  const mjtNum* g = m->actuator_gainprm + h * mjNGAIN;
-  const bool bldc = m->actuator_biasprm[h * mjNBIAS + kBiasMode] > 0.5;
-  const int body = static_cast<int>(g[kGainBody]);
-  const int dof = static_cast<int>(g[kGainDof]);
-  const mjtNum j_r = g[kGainJr];
-  mjtNum omega_r = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const int a = static_cast<int>(g[kGainAct0 + k]);
-    omega_r += m->actuator_gainprm[a * mjNGAIN + kGainYawSign] * RotorSpeed(m, d, a, bldc);
-  }
-  // tau = -J_r Omega_r (w x e_z) = J_r Omega_r (-Q, P, 0), body frame
-  const mjtNum p_rate = d->qvel[dof], q_rate = d->qvel[dof + 1];
-  d->qfrc_passive[dof] += -j_r * omega_r * q_rate;
-  d->qfrc_passive[dof + 1] += j_r * omega_r * p_rate;
-
-  const RunContext* ctx = ContextOf(m, d);
-  if (ctx == nullptr || ctx->disturbance == nullptr) return;
-  const mjtNum* com = d->subtree_com + 3 * body;
-  const Eigen::Vector3d accel =
-      ctx->disturbance->Accel_W(d->time, Eigen::Vector3d(com[0], com[1], com[2]));
-  const mjtNum mass = m->body_subtreemass[body];
-  mjtNum force[3] = {mass * accel.x(), mass * accel.y(), mass * accel.z()};
-  mjtNum torque[3] = {0, 0, 0};
-  mjtNum point[3] = {com[0], com[1], com[2]};
-  mj_applyFT(m, d, force, torque, point, body, d->qfrc_passive);
-}
-
-// mjcb_control: the closed loop, at every integrator stage.
-void Control(const mjModel* m, mjData* d) {
-  if (HeaderActuator(m) < 0) return;
-  RunContext* ctx = ContextOf(m, d);
-  if (ctx != nullptr && ctx->hook != nullptr) ctx->hook->Control(m, d);
-}
-
-thread_local std::vector<std::string> t_warnings;
-
-void ErrorHandler(const char* msg) { throw ModelError(std::string("MuJoCo error: ") + msg); }
-
-void WarningHandler(const char* msg) {
-  std::fprintf(stderr, "MuJoCo warning: %s\n", msg);
-  t_warnings.emplace_back(msg);
-}
-
-std::mutex g_install_mutex;
 
 // Custom numeric `name` (first element) or `fallback` when absent.
 double Numeric(const mjModel* m, const char* name, double fallback, bool* present = nullptr) {
@@ -156,34 +42,9 @@ bool InSubtree(const mjModel* m, int body, int root) {
 
 }  // namespace
 
-void InstallCallbacks() {
-  std::lock_guard<std::mutex> lock(g_install_mutex);
-  mju_user_error = ErrorHandler;
-  mju_user_warning = WarningHandler;
-  mjcb_act_dyn = ActDyn;
-  mjcb_act_gain = ActGain;
-  mjcb_act_bias = ActBias;
-  mjcb_passive = Passive;
-  mjcb_control = Control;
-}
-
-void UninstallCallbacks() {
-  std::lock_guard<std::mutex> lock(g_install_mutex);
-  mjcb_act_dyn = nullptr;
-  mjcb_act_gain = nullptr;
-  mjcb_act_bias = nullptr;
-  mjcb_passive = nullptr;
-  mjcb_control = nullptr;
-}
-
-std::vector<std::string> TakeMujocoWarnings() {
-  std::vector<std::string> out;
-  out.swap(t_warnings);
-  return out;
-}
-
 std::unique_ptr<QuadModel> QuadModel::Load(const std::string& path) {
   InstallCallbacks();
+  MujocoScope scope;
   char error[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (m == nullptr) throw ModelError(path + ": MJCF load failed: " + error);
@@ -196,6 +57,7 @@ std::unique_ptr<QuadModel> QuadModel::Load(const std::string& path) {
 
 std::unique_ptr<QuadModel> QuadModel::LoadString(const std::string& xml, const std::string& name) {
   InstallCallbacks();
+  MujocoScope scope;
   // mjVFS is ~2 MB: keep it off the stack.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -217,6 +79,7 @@ std::unique_ptr<QuadModel> QuadModel::LoadString(const std::string& xml, const s
 }
 
 std::unique_ptr<QuadModel> QuadModel::Clone() const {
+  MujocoScope scope;
   std::unique_ptr<QuadModel> q(new QuadModel(*this));
   q->m_ = mj_copyModel(nullptr, m_);
   if (q->m_ == nullptr) throw ModelError(name_ + ": mj_copyModel failed");
@@ -233,6 +96,7 @@ void QuadModel::SetMass(double mass_kg) {
     os << name_ << ": SetMass: mass must be > 0 kg (got " << mass_kg << ")";
     throw ModelError(os.str());
   }
+  MujocoScope scope;
   m_->body_mass[body_id_] = mass_kg;
   mjData* d = mj_makeData(m_);
   mj_setConst(m_, d);
@@ -241,6 +105,7 @@ void QuadModel::SetMass(double mass_kg) {
 }
 
 void QuadModel::SetMode(ActuationMode mode) {
+  MujocoScope scope;
   mode_overridden_ = true;
   mode_override_ = mode;
   Refresh();
@@ -489,18 +354,6 @@ void QuadModel::Refresh() {
   if (mode_id >= 0 && m->numeric_size[mode_id] >= 1) {
     m->numeric_data[m->numeric_adr[mode_id]] = bldc ? 1.0 : 0.0;
   }
-}
-
-void AttachContext(mjData* d, RunContext* ctx) {
-  static_assert(sizeof(RunContext*) <= sizeof(mjtNum), "pointer must fit one mjtNum");
-  std::memset(d->userdata, 0, sizeof(mjtNum));
-  std::memcpy(d->userdata, &ctx, sizeof(ctx));
-}
-
-RunContext* GetContext(const mjData* d) {
-  RunContext* ctx = nullptr;
-  std::memcpy(&ctx, d->userdata, sizeof(ctx));
-  return ctx;
 }
 
 void SetInitialState(const QuadModel& quad, const State& x, const Eigen::Vector4d& omega,

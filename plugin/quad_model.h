@@ -1,11 +1,6 @@
-// The MuJoCo side of quadsim: a validated view of a quadrotor mjModel, the callbacks that add
-// rotor thrust/drag, BLDC motor dynamics, the rotor gyroscopic torque and wind, and the
-// per-run context that lets many mjData run at once in threads.
-//
-// MuJoCo 2.2.2 has no engine-plugin API, so the physics is wired through the global callbacks
-// mjcb_act_dyn, mjcb_act_gain, mjcb_act_bias, mjcb_passive and mjcb_control. They read
-// per-model parameters from the model (actuator prm arrays, named <custom><numeric>) and per-run
-// state from mjData (act, userdata). See plugin/README.md for the parameter list.
+// QuadModel: a validated view of a quadrotor mjModel (read, validate, write the callbacks'
+// parameters), and the state/command mapping between mjData and the thesis state.
+// The callbacks themselves are in plugin/callbacks.h; see plugin/README.md for the parameters.
 #ifndef QUADSIM_PLUGIN_QUAD_MODEL_H_
 #define QUADSIM_PLUGIN_QUAD_MODEL_H_
 
@@ -19,28 +14,13 @@
 #include <mujoco/mujoco.h>
 
 #include "controller/vehicle/airframe.h"
-#include "controller/vehicle/analytic_plant.h"
+#include "controller/vehicle/actuator.h"
 #include "controller/vehicle/state.h"
 #include "controller/wind/wind.h"
+#include "plugin/callbacks.h"
+#include "plugin/mujoco_scope.h"
 
 namespace quadsim {
-
-// Thrown for a model quadsim cannot fly; the message names the file/element and the problem.
-struct ModelError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// Installs quadsim's mjcb_* callbacks and mju_user_error / mju_user_warning handlers
-// (the error handler throws ModelError instead of calling exit). Idempotent, thread-safe.
-// After a ModelError thrown out of mj_step/mj_forward the mjData is in an undefined state:
-// call mj_resetData before using it again. See plugin/README.md.
-void InstallCallbacks();
-// Sets the five mjcb_* callbacks back to null (benchmarks of bare MuJoCo only). The error and
-// warning handlers stay installed. Not to be called while any simulation runs.
-void UninstallCallbacks();
-// MuJoCo warnings (mju_warning) reported on the calling thread since the last call, oldest
-// first. The handler also prints each one to stderr with a "MuJoCo warning:" prefix.
-std::vector<std::string> TakeMujocoWarnings();
 
 // Owns an mjModel loaded from MJCF and the Airframe read from it.
 class QuadModel {
@@ -94,24 +74,6 @@ class QuadModel {
   bool mode_overridden_ = false;
   ActuationMode mode_override_ = ActuationMode::kIdeal;
 };
-
-// Called from mjcb_control at every integrator stage.
-class ControlHook {
- public:
-  virtual ~ControlHook() = default;
-  virtual void Control(const mjModel* m, mjData* d) = 0;
-};
-
-// Per-run context, referenced from mjData userdata so callbacks can find it. Not owned.
-struct RunContext {
-  const QuadModel* quad = nullptr;
-  const Disturbance* disturbance = nullptr;  // may be null
-  ControlHook* hook = nullptr;               // may be null (open loop: ctrl set by caller)
-};
-
-// Stores/reads the context pointer in d->userdata (the model needs nuserdata >= 1).
-void AttachContext(mjData* d, RunContext* ctx);
-RunContext* GetContext(const mjData* d);
 
 // Initial state: COM position p_W [m], ZYX Euler angles [rad], COM velocity v_W [m/s], body
 // rates w_B [rad/s] and rotor speeds omega [rad/s]. bldc: act = omega, ctrl = the steady voltage

@@ -128,6 +128,7 @@ int RunCommand(const RunCliOptions& o) {
     return kExitBadInput;
   }
   if (show) std::fprintf(stderr, "\n");
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "MuJoCo warning: %s\n", w.c_str());
   if (r.status == FlightStatus::kError) {
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", r.error.c_str());

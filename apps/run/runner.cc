@@ -404,6 +404,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
 
   RunResult r;
   r.timeseries.columns = Columns();
+  TakeMujocoWarnings();  // this run's warnings only (they are per thread)
   try {
     MujocoPlant plant(quad.get(), wind.get());
     FlightSpec spec;
@@ -476,6 +477,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     r.status = FlightStatus::kError;
     r.error = e.what();
   }
+  r.warnings = TakeMujocoWarnings();
   return r;
 }
 

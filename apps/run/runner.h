@@ -68,6 +68,7 @@ struct RunResult {
                                   // controller and video set-up, before the first step
   double real_time_factor = 0.0;  // simulated s per wall s of the flight (wall - setup)
   int frames = 0;                 // video frames written
+  std::vector<std::string> warnings;  // MuJoCo's warnings during the run, oldest first
   MetricsResult flight;  // the typed metrics of the flight (status with every rule applied)
   // The full metrics.json content (docs/contracts.md), including the scenario echo.
   nlohmann::json metrics;

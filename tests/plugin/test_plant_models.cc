@@ -414,3 +414,39 @@ TEST(Allocation, ShippedModelsAllocationTimesMixerIsIdentity) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+int g_user_warnings = 0;
+void UserWarning(const char*) { ++g_user_warnings; }
+void UserError(const char*) { std::abort(); }
+
+// GIVEN a program with its own MuJoCo error and warning handlers
+// WHEN quadsim loads a model and a warning is raised inside quadsim's scope
+// THEN the warning reaches quadsim's per-thread list (not the program's handler, nothing is
+// printed), and afterwards the program's own handlers are back in place.
+TEST(MujocoScope, RestoresTheCallersHandlers) {
+  mju_user_warning = UserWarning;
+  mju_user_error = UserError;
+  TakeMujocoWarnings();
+  {
+    const auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+    MujocoScope scope;
+    mju_warning("inside quadsim");
+    EXPECT_EQ(mju_user_warning != UserWarning, true);
+  }
+  const std::vector<std::string> w = TakeMujocoWarnings();
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "inside quadsim");
+  EXPECT_EQ(g_user_warnings, 0);
+  EXPECT_TRUE(mju_user_warning == UserWarning);
+  EXPECT_TRUE(mju_user_error == UserError);
+  mju_warning("outside");  // the program's handler again
+  EXPECT_EQ(g_user_warnings, 1);
+  mju_user_warning = nullptr;
+  mju_user_error = nullptr;
+}
+
+}  // namespace
+}  // namespace quadsim

@@ -37,8 +37,10 @@ inline std::string ShippedXmlWithoutScene(const std::string& file) {
 }
 
 // Every MuJoCo warning (mju_warning) and every per-mjData warning counter is a test failure.
+// The fixture holds a MujocoScope for the whole test (these tests call mj_step themselves).
 class MujocoTest : public ::testing::Test {
  protected:
+  MujocoScope scope_;
   void SetUp() override {
     InstallCallbacks();
     TakeMujocoWarnings();

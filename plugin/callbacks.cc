@@ -1,0 +1,142 @@
+// The MuJoCo 2.2.2 global callbacks of quadsim: rotor thrust and drag torque, BLDC motor
+// dynamics (3.42), the rotor gyroscopic torque and the wind force, and the control hook.
+//
+// They read only the rotor actuators' prm arrays (written by QuadModel, tagged with
+// rotor_params::kMagic), mjData and the RunContext pointer in d->userdata[0], so they are
+// thread-safe and fast, and do nothing for actuators or models without the tag.
+#include "plugin/callbacks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include "plugin/rotor_params.h"
+
+namespace quadsim {
+namespace {
+
+using namespace rotor_params;  // NOLINT: the layout constants
+
+// Rotor i's speed [rad/s] for the gyroscopic term: bldc the state, ideal sqrt(max(ctrl, 0)).
+inline mjtNum RotorSpeed(const mjModel* m, const mjData* d, int act_id, bool bldc) {
+  if (bldc) return d->act[act_id - (m->nu - m->na)];
+  const mjtNum s = d->ctrl[act_id];
+  return s > 0 ? std::sqrt(s) : 0.0;
+}
+
+// The actuator carrying rotor index 0 of a quadsim model, or -1.
+inline int HeaderActuator(const mjModel* m) {
+  for (int i = 0; i < m->nu; ++i) {
+    const mjtNum* g = m->actuator_gainprm + i * mjNGAIN;
+    if (IsRotor(g) && g[kGainIndex] == 0.0) return i;
+  }
+  return -1;
+}
+
+inline RunContext* ContextOf(const mjModel* m, const mjData* d) {
+  if (m->nuserdata < 1) return nullptr;
+  return GetContext(d);
+}
+
+// mjcb_act_dyn: bldc (3.42), V clamped to [0, V_max], projected so Omega stays in [0, Omega_max].
+mjtNum ActDyn(const mjModel* m, const mjData* d, int id) {
+  const mjtNum* p = m->actuator_dynprm + id * mjNDYN;
+  if (!IsRotor(p) || p[kDynMode] < 0.5) return 0.0;
+  const mjtNum omega = d->act[id - (m->nu - m->na)];
+  const mjtNum v = std::min(std::max(d->ctrl[id], 0.0), p[kDynVMax]);
+  mjtNum wd = -(p[kDynA0] + p[kDynA1] * omega + p[kDynA2] * omega * omega) + p[kDynD] * v;
+  if (omega >= p[kDynOmegaMax] && wd > 0.0) wd = 0.0;
+  if (omega <= 0.0 && wd < 0.0) wd = 0.0;
+  return wd;
+}
+
+// mjcb_act_gain: rotors have gain 0 (force = bias). Unknown actuators: 0.
+mjtNum ActGain(const mjModel*, const mjData*, int) { return 0.0; }
+
+// mjcb_act_bias: the rotor force [N] along the site z axis: K_T*Omega^2 (bldc) or K_T*s (ideal).
+mjtNum ActBias(const mjModel* m, const mjData* d, int id) {
+  const mjtNum* p = m->actuator_biasprm + id * mjNBIAS;
+  if (!IsRotor(p)) return 0.0;
+  if (p[kBiasMode] > 0.5) {
+    const mjtNum omega = d->act[id - (m->nu - m->na)];
+    return p[kBiasKt] * omega * omega;
+  }
+  return p[kBiasKt] * d->ctrl[id];
+}
+
+// mjcb_passive: rotor gyroscopic torque (3.26) on the free joint's (body-frame) angular dofs and
+// the wind force m*D at the subtree COM.
+void Passive(const mjModel* m, mjData* d) {
+  const int h = HeaderActuator(m);
+  if (h < 0) return;
+  const mjtNum* g = m->actuator_gainprm + h * mjNGAIN;
+  const bool bldc = m->actuator_biasprm[h * mjNBIAS + kBiasMode] > 0.5;
+  const int body = static_cast<int>(g[kGainBody]);
+  const int dof = static_cast<int>(g[kGainDof]);
+  const mjtNum j_r = g[kGainJr];
+  mjtNum omega_r = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const int a = static_cast<int>(g[kGainAct0 + k]);
+    omega_r += m->actuator_gainprm[a * mjNGAIN + kGainYawSign] * RotorSpeed(m, d, a, bldc);
+  }
+  // tau = -J_r Omega_r (w x e_z) = J_r Omega_r (-Q, P, 0), body frame
+  const mjtNum p_rate = d->qvel[dof], q_rate = d->qvel[dof + 1];
+  d->qfrc_passive[dof] += -j_r * omega_r * q_rate;
+  d->qfrc_passive[dof + 1] += j_r * omega_r * p_rate;
+
+  const RunContext* ctx = ContextOf(m, d);
+  if (ctx == nullptr || ctx->disturbance == nullptr) return;
+  const mjtNum* com = d->subtree_com + 3 * body;
+  const Eigen::Vector3d accel =
+      ctx->disturbance->Accel_W(d->time, Eigen::Vector3d(com[0], com[1], com[2]));
+  const mjtNum mass = m->body_subtreemass[body];
+  mjtNum force[3] = {mass * accel.x(), mass * accel.y(), mass * accel.z()};
+  mjtNum torque[3] = {0, 0, 0};
+  mjtNum point[3] = {com[0], com[1], com[2]};
+  mj_applyFT(m, d, force, torque, point, body, d->qfrc_passive);
+}
+
+// mjcb_control: the closed loop, at every integrator stage.
+void Control(const mjModel* m, mjData* d) {
+  if (HeaderActuator(m) < 0) return;
+  RunContext* ctx = ContextOf(m, d);
+  if (ctx != nullptr && ctx->hook != nullptr) ctx->hook->Control(m, d);
+}
+
+std::mutex g_install_mutex;
+
+}  // namespace
+
+void InstallCallbacks() {
+  std::lock_guard<std::mutex> lock(g_install_mutex);
+  mjcb_act_dyn = ActDyn;
+  mjcb_act_gain = ActGain;
+  mjcb_act_bias = ActBias;
+  mjcb_passive = Passive;
+  mjcb_control = Control;
+}
+
+void UninstallCallbacks() {
+  std::lock_guard<std::mutex> lock(g_install_mutex);
+  mjcb_act_dyn = nullptr;
+  mjcb_act_gain = nullptr;
+  mjcb_act_bias = nullptr;
+  mjcb_passive = nullptr;
+  mjcb_control = nullptr;
+}
+
+
+void AttachContext(mjData* d, RunContext* ctx) {
+  static_assert(sizeof(RunContext*) <= sizeof(mjtNum), "pointer must fit one mjtNum");
+  std::memset(d->userdata, 0, sizeof(mjtNum));
+  std::memcpy(d->userdata, &ctx, sizeof(ctx));
+}
+
+RunContext* GetContext(const mjData* d) {
+  RunContext* ctx = nullptr;
+  std::memcpy(&ctx, d->userdata, sizeof(ctx));
+  return ctx;
+}
+
+}  // namespace quadsim

@@ -1,0 +1,46 @@
+// The MuJoCo 2.2.2 global callbacks that add what MuJoCo does not model: rotor thrust K_T*Omega^2
+// and drag torque +-K_D*Omega^2, the BLDC motor dynamics (3.42), the rotor gyroscopic torque and
+// the wind force, and the control hook (mjcb_control). MuJoCo 2.2.2 has no engine-plugin API,
+// so these are mjcb_act_dyn, mjcb_act_gain, mjcb_act_bias, mjcb_passive and mjcb_control. They
+// read per-model parameters from the model (actuator prm arrays written by QuadModel) and
+// per-run state from mjData (act, and userdata[0] = the RunContext), so many mjData can step
+// at once in threads. plugin/ is the only code that sets mjcb_*.
+#ifndef QUADSIM_PLUGIN_CALLBACKS_H_
+#define QUADSIM_PLUGIN_CALLBACKS_H_
+
+#include <mujoco/mujoco.h>
+
+#include "controller/wind/wind.h"
+
+namespace quadsim {
+
+class QuadModel;
+
+// Installs quadsim's five mjcb_* callbacks. Idempotent, thread-safe. (MuJoCo's error and warning
+// handlers are installed only inside a MujocoScope, plugin/mujoco_scope.h.)
+void InstallCallbacks();
+// Sets the five mjcb_* callbacks back to null (benchmarks of bare MuJoCo only). Not to be
+// called while any simulation runs.
+void UninstallCallbacks();
+
+// Called from mjcb_control at every integrator stage.
+class ControlHook {
+ public:
+  virtual ~ControlHook() = default;
+  virtual void Control(const mjModel* m, mjData* d) = 0;
+};
+
+// Per-run context, referenced from mjData userdata so callbacks can find it. Not owned.
+struct RunContext {
+  const QuadModel* quad = nullptr;
+  const Disturbance* disturbance = nullptr;  // may be null
+  ControlHook* hook = nullptr;               // may be null (open loop: ctrl set by caller)
+};
+
+// Stores/reads the context pointer in d->userdata (the model needs nuserdata >= 1).
+void AttachContext(mjData* d, RunContext* ctx);
+RunContext* GetContext(const mjData* d);
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_PLUGIN_CALLBACKS_H_
