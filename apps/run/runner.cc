@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "apps/render/renderer.h"
+#include "apps/run/model_cache.h"
 #include "apps/render/video.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/flight.h"
@@ -27,22 +28,6 @@ namespace quadsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Loaded models by path (and modification time), cloned per run: loading MJCF is the slow part
-// and mj_loadXML is not documented as thread-safe, so it runs under a lock.
-std::shared_ptr<const QuadModel> LoadModelCached(const std::string& path) {
-  static std::mutex mu;
-  static std::map<std::string, std::pair<fs::file_time_type, std::shared_ptr<const QuadModel>>>
-      cache;
-  std::error_code ec;
-  const auto mtime = fs::last_write_time(path, ec);
-  std::lock_guard<std::mutex> lock(mu);
-  auto it = cache.find(path);
-  if (it != cache.end() && !ec && it->second.first == mtime) return it->second.second;
-  std::shared_ptr<const QuadModel> quad(QuadModel::Load(path).release());
-  cache[path] = {mtime, quad};
-  return quad;
-}
 
 // True when some pair of geoms may collide: an explicit <pair>, or two geoms on bodies that can
 // move relative to each other whose contype/conaffinity bits match (MuJoCo's own filter; the
@@ -85,7 +70,7 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
   InstallCallbacks();
   std::unique_ptr<QuadModel> quad;
   try {
-    quad = LoadModelCached(s.model)->Clone();
+    quad = CachedModel(s.model)->Clone();
     if (s.mass) quad->SetMass(*s.mass);
     quad->SetMode(s.actuation);
   } catch (const ModelError& e) {

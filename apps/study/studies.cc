@@ -23,6 +23,7 @@
 #include "controller/sim/flight.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/metrics.h"
+#include "apps/run/model_cache.h"
 #include "plugin/quad_model.h"
 
 namespace quadsim {
@@ -30,24 +31,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ---- the plant airframe of a scenario (what the MJCF says, with mass and mode overridden),
-// cached: loading and SetMass (mj_setConst) are far slower than one analytic flight.
+// The plant airframe of a scenario: what the MJCF says, with its mass and mode.
 Airframe PlantAirframe(const Scenario& s) {
-  static std::mutex mu;
-  static std::map<std::string, std::shared_ptr<const QuadModel>> models;
-  static std::map<std::tuple<std::string, double, int>, Airframe> airframes;
-  const double mass = s.mass ? *s.mass : -1.0;
-  const auto key = std::make_tuple(s.model, mass, static_cast<int>(s.actuation));
-  std::lock_guard<std::mutex> lock(mu);
-  auto it = airframes.find(key);
-  if (it != airframes.end()) return it->second;
   try {
-    auto& base = models[s.model];
-    if (!base) base = std::shared_ptr<const QuadModel>(QuadModel::Load(s.model).release());
-    std::unique_ptr<QuadModel> quad = base->Clone();
-    if (s.mass) quad->SetMass(*s.mass);
-    quad->SetMode(s.actuation);
-    return airframes[key] = quad->airframe();
+    return CachedAirframe(s.model, s.mass, s.actuation);
   } catch (const ModelError& e) {
     throw ScenarioError(s.file + ": key 'model': " + e.what());
   }
