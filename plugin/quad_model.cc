@@ -111,11 +111,24 @@ void QuadModel::SetMode(ActuationMode mode) {
   Refresh();
 }
 
+// Reading, validating and writing, in that order: the structure (bodies, joint, rotor
+// actuators and sites), the <custom><numeric> parameters, the composite mass/COM/inertia and
+// rotor geometry about the COM, the airframe's own validation, and finally the callbacks'
+// parameters written into the rotor actuators. Throws ModelError before writing anything.
 void QuadModel::Refresh() {
+  ReadStructure();
+  Airframe af = ReadParameters();
+  ReadComposite(&af);
+  const std::string invalid = af.Validate();
+  if (!invalid.empty()) throw ModelError(name_ + ": invalid airframe: " + invalid);
+  airframe_ = af;
+  WriteParameters();
+}
+
+void QuadModel::ReadStructure() {
   mjModel* m = m_;
   const std::string& f = name_;
   auto fail = [&f](const std::string& what) { throw ModelError(f + ": " + what); };
-
   // --- structure
   body_id_ = mj_name2id(m, mjOBJ_BODY, "quadrotor");
   if (body_id_ < 0) fail("<body name=\"quadrotor\"> not found");
@@ -163,7 +176,6 @@ void QuadModel::Refresh() {
     }
     fail(os.str());
   }
-  std::array<double, 4> yaw_sign{};
   for (int i = 0; i < 4; ++i) {
     const int a = actuator_ids_[i];
     const std::string el = std::string("<actuator name=\"") + kRotorNames[i] + "\">";
@@ -184,11 +196,16 @@ void QuadModel::Refresh() {
         gear[5] == 0) {
       fail(el + " gear must be \"0 0 1 0 0 +-K_D/K_T\" (thrust along the site z axis)");
     }
-    yaw_sign[i] = gear[5] > 0 ? 1.0 : -1.0;
+    yaw_sign_[i] = gear[5] > 0 ? 1.0 : -1.0;
     act_adr_[i] = a - (m->nu - m->na);
     if (act_adr_[i] < 0) fail(el + " has no activation state");
   }
+}
 
+Airframe QuadModel::ReadParameters() const {
+  const mjModel* m = m_;
+  const std::string& f = name_;
+  auto fail = [&f](const std::string& what) { throw ModelError(f + ": " + what); };
   // --- parameters from <custom><numeric>, Table 5-1 defaults
   Airframe af = Airframe::Thesis();
   af.k_t = Numeric(m, "quadsim_k_t", af.k_t);
@@ -226,7 +243,14 @@ void QuadModel::Refresh() {
     fail("<option gravity> must point along -z (\"0 0 -g\")");
   }
   af.gravity = -m->opt.gravity[2];
+  return af;
+}
 
+void QuadModel::ReadComposite(Airframe* out) {
+  mjModel* m = m_;
+  const std::string& f = name_;
+  auto fail = [&f](const std::string& what) { throw ModelError(f + ": " + what); };
+  Airframe& af = *out;
   // --- mass, COM and inertia of the quadrotor subtree at qpos0 with the body at the origin
   mjData* d = mj_makeData(m);
   mju_copy(d->qpos, m->qpos0, m->nq);
@@ -291,7 +315,7 @@ void QuadModel::Refresh() {
            "\">: its z axis must be the body z axis (thrust direction)");
     }
     af.rotors[i].p_B = site_p[i];
-    af.rotors[i].yaw_sign = yaw_sign[i];
+    af.rotors[i].yaw_sign = yaw_sign_[i];
     arm_sum += site_p[i].head<2>().norm();
   }
   bool arm_given = false;
@@ -307,10 +331,11 @@ void QuadModel::Refresh() {
     }
     af.arm_length = arm_num;
   }
-  const std::string invalid = af.Validate();
-  if (!invalid.empty()) fail("invalid airframe: " + invalid);
-  airframe_ = af;
+}
 
+void QuadModel::WriteParameters() {
+  mjModel* m = m_;
+  const Airframe& af = airframe_;
   // --- write the callbacks' parameters into the rotor actuators
   const bool bldc = af.mode == ActuationMode::kBldc;
   const double v_max = af.VMax();
@@ -335,12 +360,12 @@ void QuadModel::Refresh() {
     gain[kGainDof] = qvel_adr_ + 3;
     gain[kGainJr] = af.j_r;
     for (int k = 0; k < 4; ++k) gain[kGainAct0 + k] = actuator_ids_[k];
-    gain[kGainYawSign] = yaw_sign[i];
+    gain[kGainYawSign] = yaw_sign_[i];
     gain[kSlotMagic] = kMagic;
     bias[kBiasKt] = af.k_t;
     bias[kBiasMode] = bldc ? 1.0 : 0.0;
     bias[kSlotMagic] = kMagic;
-    m->actuator_gear[6 * a + 5] = yaw_sign[i] * af.k_d / af.k_t;
+    m->actuator_gear[6 * a + 5] = yaw_sign_[i] * af.k_d / af.k_t;
     // ideal: s_i may be negative and is not clipped; bldc: V in [0, V_max], Omega in [0, max]
     m->actuator_ctrllimited[a] = bldc ? 1 : 0;
     m->actuator_ctrlrange[2 * a] = 0.0;

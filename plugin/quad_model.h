@@ -61,7 +61,12 @@ class QuadModel {
 
  private:
   QuadModel() = default;
-  void Refresh();  // validates the model and rebuilds airframe_; throws ModelError
+  // Validates the model and rebuilds airframe_ (the four steps below); throws ModelError.
+  void Refresh();
+  void ReadStructure();                  // body, free joint, rotor actuators and sites
+  Airframe ReadParameters() const;       // <custom><numeric> constants, mode, gravity
+  void ReadComposite(Airframe* af);      // mass, COM, inertia, rotor positions about the COM
+  void WriteParameters();                // the callbacks' prm arrays (plugin/rotor_params.h)
 
   mjModel* m_ = nullptr;
   std::string name_;
@@ -70,6 +75,7 @@ class QuadModel {
   std::array<int, 4> actuator_ids_{{-1, -1, -1, -1}};
   std::array<int, 4> site_ids_{{-1, -1, -1, -1}};
   std::array<int, 4> act_adr_{{-1, -1, -1, -1}};
+  std::array<double, 4> yaw_sign_{{1, -1, 1, -1}};  // sign of rotor i's yaw reaction (gear)
   Eigen::Vector3d com_B_ = Eigen::Vector3d::Zero();
   bool mode_overridden_ = false;
   ActuationMode mode_override_ = ActuationMode::kIdeal;
