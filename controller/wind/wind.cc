@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -165,7 +166,13 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
     }
     if (!(duration > 0.0) || !std::isfinite(duration)) return fail("wind.duration: must be > 0 (s)");
     const double n_real = std::ceil(duration / sample_dt);
-    if (n_real > 5e7) return fail("wind.sample_dt: duration/sample_dt gives too many samples");
+    if (n_real + 1 > static_cast<double>(kMaxWindSamples)) {
+      std::ostringstream os;
+      os << "wind.sample_dt: the turbulence table would hold " << n_real + 1
+         << " samples (table duration " << duration << " s / sample_dt " << sample_dt
+         << " s), above the limit of " << kMaxWindSamples;
+      return fail(os.str());
+    }
     const size_t n = static_cast<size_t>(n_real) + 1;
     // First-order Gauss-Markov per axis, exact discretisation: stationary std sigma,
     // autocorrelation exp(-|dt|/tau); the first sample is drawn from the stationary law.
@@ -188,15 +195,26 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
     return std::make_unique<TableWind>(std::move(t), std::move(v), os.str());
   }
   if (type == "csv") {
-    if (csv_path.empty()) return fail("wind.csv_path: empty");
+    if (csv_path.empty()) return fail("wind.csv: empty path");
+    // A regular file of bounded size: a named pipe would block the open, a huge file the run.
+    std::error_code ec;
+    if (!std::filesystem::exists(csv_path, ec)) return fail("wind.csv: file not found: " + csv_path);
+    if (!std::filesystem::is_regular_file(csv_path, ec)) {
+      return fail("wind.csv: not a regular file: " + csv_path);
+    }
+    const auto bytes = std::filesystem::file_size(csv_path, ec);
+    if (ec || bytes > kMaxWindCsvBytes) {
+      return fail("wind.csv: '" + csv_path + "' is larger than the limit of " +
+                  std::to_string(kMaxWindCsvBytes >> 20) + " MB");
+    }
     std::ifstream in(csv_path);
-    if (!in) return fail("wind.csv_path: cannot open '" + csv_path + "'");
+    if (!in) return fail("wind.csv: cannot open '" + csv_path + "'");
     std::string line;
-    if (!std::getline(in, line)) return fail("wind.csv_path: '" + csv_path + "' is empty");
+    if (!std::getline(in, line)) return fail("wind.csv: '" + csv_path + "' is empty");
     const std::vector<std::string> header = SplitCsv(line);
     if (header.size() != 4 || header[0] != "t" || header[1] != "dx" || header[2] != "dy" ||
         header[3] != "dz") {
-      return fail("wind.csv_path: '" + csv_path + "' line 1: header must be t,dx,dy,dz");
+      return fail("wind.csv: '" + csv_path + "' line 1: header must be t,dx,dy,dz");
     }
     std::vector<double> t;
     std::vector<Eigen::Vector3d> v;
@@ -212,13 +230,17 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
         num[k] = std::strtod(cells[k].c_str(), &end);
         ok = !cells[k].empty() && end != nullptr && *end == '\0' && std::isfinite(num[k]);
       }
-      const std::string where = "wind.csv_path: '" + csv_path + "' line " + std::to_string(line_no);
+      const std::string where = "wind.csv: '" + csv_path + "' line " + std::to_string(line_no);
       if (!ok) return fail(where + ": expected 4 finite numbers t,dx,dy,dz");
       if (!t.empty() && !(num[0] > t.back())) return fail(where + ": t must increase strictly");
+      if (t.size() >= kMaxWindSamples) {
+        return fail(where + ": more than the limit of " + std::to_string(kMaxWindSamples) +
+                    " rows");
+      }
       t.push_back(num[0]);
       v.emplace_back(num[1], num[2], num[3]);
     }
-    if (t.empty()) return fail("wind.csv_path: '" + csv_path + "' has no data rows");
+    if (t.empty()) return fail("wind.csv: '" + csv_path + "' has no data rows");
     const std::string description = "csv " + csv_path + " (" + std::to_string(t.size()) + " rows)";
     return std::make_unique<TableWind>(std::move(t), std::move(v), description);
   }

@@ -7,6 +7,7 @@
 #ifndef QUADSIM_CONTROLLER_WIND_H_
 #define QUADSIM_CONTROLLER_WIND_H_
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ class Disturbance {
   // One line for logs and the HUD, e.g. "thesis gust |D| <= (2, 3, 5) m/s^2".
   virtual std::string Describe() const = 0;
 };
+
+// Limits of the tabulated models (apps/scenarios/README.md): samples of a turbulence table or
+// rows of a CSV (24 + 8 bytes each, so at most 128 MB), and the size of a CSV file.
+constexpr std::size_t kMaxWindSamples = 4000000;
+constexpr std::size_t kMaxWindCsvBytes = std::size_t{256} << 20;  // 256 MB
 
 // Configuration of every shipped disturbance model; see WindConfig::Make.
 struct WindConfig {
