@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -53,6 +54,21 @@ int RunCompareCommand(CompareCliOptions o) {
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
+  }
+  // The zoomed figures need a window inside the run: an explicit --zoom outside it is refused,
+  // the default (10-10.1 s) moves into a shorter run (its middle, 0.1 s or less).
+  const double duration = runs.front().scenario.duration;
+  if (!o.zoom.empty() && (spec.zoom_t0 < 0 || spec.zoom_t1 > duration)) {
+    std::fprintf(stderr,
+                 "quadsim compare: key '--zoom': the window %g,%g s lies outside the run "
+                 "(0 to %g s, see --duration)\n",
+                 spec.zoom_t0, spec.zoom_t1, duration);
+    return kExitBadInput;
+  }
+  if (o.zoom.empty() && spec.zoom_t1 > duration) {
+    const double width = std::min(spec.zoom_t1 - spec.zoom_t0, 0.5 * duration);
+    spec.zoom_t0 = 0.5 * (duration - width);
+    spec.zoom_t1 = spec.zoom_t0 + width;
   }
   const std::string dir = o.out.empty() ? (fs::path("out") / "compare").string() : o.out;
   bool created = false;
