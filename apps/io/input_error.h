@@ -13,9 +13,15 @@
 
 namespace quadsim {
 
-// Bad user input (input file, override, referenced file). what() is the full message.
+// `text` with every byte a terminal could act on written as \xNN: C0 controls but newline and
+// tab, DEL, the C1 controls (U+0080..U+009F), and bytes that are not valid UTF-8. Input is
+// echoed in messages, and must not move the cursor, retitle the window or worse.
+std::string EscapeControl(const std::string& text);
+
+// Bad user input (input file, override, referenced file). what() is the full message, with
+// control bytes escaped (EscapeControl).
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(EscapeControl(what)) {}
 };
 // The name the scenario code and its callers use.
 using ScenarioError = InputError;

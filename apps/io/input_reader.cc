@@ -1,8 +1,15 @@
 #include "apps/io/input_reader.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace quadsim {
@@ -22,7 +29,86 @@ void SetYamlPath(YAML::Node node, const std::vector<std::string>& parts, std::si
   SetYamlPath(node[parts[i]], parts, i + 1, value);
 }
 
+// The text of a map key for messages: the scalar, or the key node in YAML flow style.
+std::string KeyText(const YAML::Node& key) {
+  if (key.IsScalar()) return key.Scalar();
+  return YamlFlow(key);
+}
+
+// Every map key under `node` must be a plain (scalar) name and appear once per map. A key that
+// is not a plain name (`~:`, `[a]:`, `{a: 1}:`, an empty flow entry) is refused here, before
+// anything looks keys up: yaml-cpp's lookup by name never matches such a key.
+// fail(key, node, what) reports; `prefix` is the dotted key of `node`.
+void CheckKeys(const YAML::Node& node, const std::string& prefix,
+               const std::function<void(const std::string&, const YAML::Node&,
+                                        const std::string&)>& fail) {
+  auto join = [&](const std::string& k) { return prefix.empty() ? k : prefix + "." + k; };
+  if (node.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line (1-based)
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) {
+        fail(join(KeyText(key)), key,
+             "keys must be plain names, got " + (key.IsNull() ? std::string("an empty key (~)")
+                                                               : KeyText(key)));
+      }
+      const std::string k = key.Scalar();
+      const int line = key.Mark().line + 1;
+      const auto [pos, fresh] = seen.emplace(k, line);
+      if (!fresh) {
+        fail(join(k), key,
+             "duplicate key (first at line " + std::to_string(pos->second) + ")");
+      }
+      CheckKeys(it->second, join(k), fail);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      CheckKeys(node[i], prefix + "[" + std::to_string(i) + "]", fail);
+    }
+  }
+}
+
 }  // namespace
+
+std::string ReadInputFile(const std::string& path, const std::string& what,
+                          std::size_t max_bytes) {
+  auto fail = [&](const std::string& problem) -> std::string {
+    throw InputError(path + ":0: key '(file)': " + problem);
+  };
+  // O_NONBLOCK: opening a named pipe must not wait for a writer; fstat then refuses it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) fail("cannot read the " + what);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    fail("not a regular file (the " + what + " must be a file)");
+  }
+  const std::string limit = std::to_string(max_bytes / (1024 * 1024)) + " MB";
+  if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
+    ::close(fd);
+    fail("larger than the limit of " + limit + " (" + std::to_string(max_bytes) +
+         " bytes) for a " + what + ": " + std::to_string(st.st_size) + " bytes");
+  }
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      ::close(fd);
+      fail("cannot read the " + what + ": " + std::strerror(errno));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > max_bytes) {
+      ::close(fd);
+      fail("larger than the limit of " + limit + " (" + std::to_string(max_bytes) +
+           " bytes) for a " + what);
+    }
+  }
+  ::close(fd);
+  return text;
+}
 
 InputReader::InputReader(std::shared_ptr<const std::string> file,
                          std::shared_ptr<const std::string> dir, YAML::Node node,
@@ -46,6 +132,10 @@ InputReader InputReader::Parse(const std::string& text, const std::string& file,
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(file + ":1: key '(top level)': expected a map of keys");
+  const std::map<std::string, std::string> no_overrides;
+  CheckKeys(root, "", [&](const std::string& k, const YAML::Node& n, const std::string& what) {
+    ThrowInputError(file, no_overrides, k, n, root, what);
+  });
   auto set_map = std::make_shared<std::map<std::string, std::string>>();
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
@@ -68,6 +158,9 @@ InputReader InputReader::Parse(const std::string& text, const std::string& file,
     } catch (const YAML::Exception& e) {
       throw InputError(file + ": --set " + o + ": key '" + key + "': " + e.msg);
     }
+    CheckKeys(value, key, [&](const std::string& k, const YAML::Node&, const std::string& what) {
+      throw InputError(file + ": --set " + o + ": key '" + k + "': " + what);
+    });
     SetYamlPath(root, parts, 0, value);
     (*set_map)[key] = o;
   }
@@ -77,17 +170,11 @@ InputReader InputReader::Parse(const std::string& text, const std::string& file,
 
 InputReader InputReader::Load(const std::string& path, const std::vector<std::string>& overrides,
                               const std::string& what) {
-  std::ifstream in(path);
-  std::error_code ec;
-  if (!in || !fs::is_regular_file(path, ec)) {
-    throw InputError(path + ":0: key '(file)': cannot read the " + what);
-  }
-  std::stringstream buf;
-  buf << in.rdbuf();
+  const std::string text = ReadInputFile(path, what);
   const std::string dir = fs::path(path).parent_path().empty()
                               ? std::string(".")
                               : fs::path(path).parent_path().string();
-  return Parse(buf.str(), path, dir, overrides);
+  return Parse(text, path, dir, overrides);
 }
 
 std::string InputReader::Key(const std::string& k) const {
@@ -96,7 +183,9 @@ std::string InputReader::Key(const std::string& k) const {
 
 YAML::Node InputReader::Get(const std::string& k) {
   known_.insert(k);
-  YAML::Node child = node_[k];
+  // The const lookup: the non-const operator[] of yaml-cpp adds the key when it is missing.
+  const YAML::Node& map = node_;
+  YAML::Node child = map[k];
   if (child.IsDefined() && child.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
   return child;
 }
@@ -245,7 +334,8 @@ std::string InputReader::ExistingFile(const std::string& k, const std::string& d
   if (raw.empty()) Fail(k, n, "empty path");
   const std::string p = Resolve(raw);
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) Fail(k, n, "file not found: " + p);
+  if (!fs::exists(p, ec)) Fail(k, n, "file not found: " + p);
+  if (!fs::is_regular_file(p, ec)) Fail(k, n, "not a regular file: " + p);
   return p;
 }
 
@@ -269,6 +359,40 @@ void InputReader::Finish() const {
       Fail(k, it->first, "unknown key (known here: " + list + ")");
     }
   }
+}
+
+std::vector<std::string> InputReader::Keys() const {
+  std::vector<std::string> keys;
+  for (auto it = node_.begin(); it != node_.end(); ++it) keys.push_back(it->first.Scalar());
+  return keys;
+}
+
+Gains LoadGains(const std::string& path, ControlLaw fallback) {
+  InputReader r = InputReader::Load(path, {}, "gains file");
+  const YAML::Node& map = r.node();
+  std::map<std::string, std::string> kv;
+  for (const std::string& k : r.Keys()) {
+    const YAML::Node v = map[k];
+    if (!v.IsScalar()) {
+      r.Fail(k, v, v.IsNull() ? "has no value" : "expected a single value, got " + InputReader::Describe(v));
+    }
+    kv[k] = v.Scalar();
+  }
+  ControlLaw law = fallback;
+  const auto it = kv.find("controller");
+  if (it != kv.end() && !ParseControlLaw(it->second, &law)) {
+    r.Fail("controller", map["controller"],
+           "unknown controller '" + it->second + "' (bsmc, smc, bsc)");
+  }
+  Gains g(law);
+  if (g.Apply(kv).empty()) return g;
+  // Name the key that fails: the keys one by one, in the order Apply takes them.
+  Gains probe(law);
+  for (const auto& [k, v] : kv) {
+    const std::string error = probe.Apply({{k, v}});
+    if (!error.empty()) r.Fail(k, map[k], error);
+  }
+  r.Fail("(file)", map, g.Apply(kv));
 }
 
 std::string YamlFlow(const YAML::Node& n) {

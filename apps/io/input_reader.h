@@ -18,11 +18,22 @@
 #include <yaml-cpp/yaml.h>
 
 #include "apps/io/input_error.h"
+#include "controller/control/gains.h"
 
 namespace quadsim {
 
+// Limits of the input files (apps/scenarios/README.md, apps/studies/README.md).
+constexpr std::size_t kMaxInputBytes = 1 << 20;  // 1 MB per scenario, study or gains file
+
+// The whole text of an input file: a regular file (a named pipe or a folder is refused without
+// waiting on it) of at most `max_bytes`. Throws InputError "PATH:0: key '(file)': problem".
+std::string ReadInputFile(const std::string& path, const std::string& what,
+                          std::size_t max_bytes = kMaxInputBytes);
+
 class InputReader {
  public:
+  // Every map key of the file and of the overrides must be a plain name, once per map (else
+  // InputError naming both lines).
   // Loads `path` and applies `overrides` ("a.b=value", value parsed as YAML). `what` names the
   // kind of file in messages ("scenario file", "study file"). Throws InputError when the file
   // cannot be read or parsed or the top level is not a map.
@@ -67,6 +78,8 @@ class InputReader {
                   bool lo_open) const;
 
   [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const;
+  // The keys of this map in file order (every key is a plain name: Parse refuses others).
+  std::vector<std::string> Keys() const;
   // Refuses every key of the map that no Get/Has asked for.
   void Finish() const;
 
@@ -84,6 +97,11 @@ class InputReader {
   std::shared_ptr<const std::map<std::string, std::string>> overrides_;  // key -> "key=value"
   std::set<std::string> known_;
 };
+
+// Reads a gains file (apps/gains/*.yaml: flat `name: value` keys, `controller` naming the law;
+// `fallback` when it does not) with the input reader: a regular file of at most 1 MB, plain
+// unique keys, one value per key. Throws InputError "GAINS_FILE:LINE: key 'k': problem".
+Gains LoadGains(const std::string& path, ControlLaw fallback);
 
 // A YAML node as the text of a `--set key=value` value (flow style, one line).
 std::string YamlFlow(const YAML::Node& n);

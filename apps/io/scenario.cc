@@ -1,8 +1,8 @@
 #include "apps/io/scenario.h"
 
-#include <limits>
-
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,6 +13,7 @@
 
 #include "apps/io/data_dir.h"
 #include "apps/io/input_reader.h"
+#include "apps/io/mjcf_files.h"
 #include "controller/trajectory/trajectories.h"
 
 namespace quadsim {
@@ -34,8 +35,7 @@ void ReadTrajectory(InputReader& parent, Scenario* s) {
   InputReader r = parent.Sub(n, "trajectory");
   s->trajectory = r.Choice("type", "setpoint", TrajectoryTypes());
   std::map<std::string, YAML::Node> nodes;
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string k = it->first.Scalar();
+  for (const std::string& k : r.Keys()) {
     if (k == "type") continue;
     YAML::Node v = r.Get(k);
     if (!v.IsDefined()) continue;
@@ -137,9 +137,32 @@ WindConfig ReadWind(InputReader& parent, unsigned long long seed) {
   if (w.type == "steps" && w.step_times.empty()) r.Fail("steps", n, "required for type steps");
   if (w.type == "csv" && w.csv_path.empty()) r.Fail("csv", n, "required for type csv");
   r.Finish();
-  std::string error;
-  if (!w.Make(&error)) r.Fail("type", n["type"].IsDefined() ? n["type"] : n, error);
   return w;
+}
+
+// Builds the wind model of `w` once to check it (a CSV is read, a turbulence table sized); a
+// refusal names the key of the `wind` map the model names ("wind.csv: ..." -> key wind.csv).
+void CheckWind(InputReader& parent, const WindConfig& w) {
+  std::string error;
+  if (w.Make(&error)) return;
+  const YAML::Node wind_map = parent.node();
+  const YAML::Node n = wind_map["wind"];
+  std::string key = "type";
+  std::string what = error;
+  if (error.rfind("wind.", 0) == 0) {
+    const auto colon = error.find(": ");
+    if (colon != std::string::npos) {
+      key = error.substr(5, colon - 5);
+      what = error.substr(colon + 2);
+    }
+  }
+  if (key == "csv_path") key = "csv";
+  if (key == "step_times" || key == "step_values") key = "steps";
+  if (key == "duration") key = "sample_dt";  // the table length follows the flight duration
+  if (!n.IsMap()) parent.Fail("wind", n, what);
+  const YAML::Node v = n[key];
+  InputReader r = parent.Sub(n, "wind");
+  r.Fail(key, v.IsDefined() ? v : n, what);
 }
 
 }  // namespace
@@ -157,11 +180,20 @@ Scenario ReadScenario(InputReader r) {
   s.file = r.file();
   s.dir = r.dir();
   s.name = r.String("name", fs::path(s.file).stem().string());
-  if (s.name.empty() || s.name.find('/') != std::string::npos) {
-    r.Fail("name", root["name"], "must be a non-empty name without '/'");
+  // The name becomes the output folder out/<name>: a plain file name, never "." or "..".
+  if (s.name.empty() || s.name == "." || s.name == ".." ||
+      s.name.find_first_of("/\\") != std::string::npos ||
+      std::any_of(s.name.begin(), s.name.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+    r.Fail("name", root["name"],
+           "must be a non-empty file name without '/', '\\' or control characters, not '.' or "
+           "'..', got '" + s.name + "'");
   }
   s.description = r.String("description", "");
   s.model = r.ExistingFile("model", DefaultModelPath());
+  if (const std::string error = CheckMjcfFiles(s.model); !error.empty()) {
+    r.Fail("model", root["model"], error);
+  }
   s.mass = r.OptionalNumber("mass", 0.0, 1000.0, /*lo_open=*/true);
   s.controller_mass = r.OptionalNumber("controller_mass", 0.0, 1000.0, true);
   {
@@ -173,8 +205,7 @@ Scenario ReadScenario(InputReader r) {
     YAML::Node gn = r.Get("gains");
     s.gains_file = r.ExistingFile("gains");
     if (!s.gains_file.empty()) {
-      std::string error;
-      if (!LoadGainsFile(s.gains_file, law, &s.gains, &error)) r.Fail("gains", gn, error);
+      s.gains = LoadGains(s.gains_file, law);
       if (s.gains.law() != law) {
         r.Fail("gains", gn, std::string("the gains file is for controller '") +
                                 ToString(s.gains.law()) + "', the scenario says '" +
@@ -189,8 +220,7 @@ Scenario ReadScenario(InputReader r) {
     YAML::Node go = r.Get("gains_override");
     if (go.IsDefined()) {
       InputReader g = r.Sub(go, "gains_override");
-      for (auto it = go.begin(); it != go.end(); ++it) {
-        const std::string k = it->first.Scalar();
+      for (const std::string& k : g.Keys()) {
         YAML::Node v = g.Get(k);
         if (!v.IsDefined()) continue;
         const std::string error = s.gains.Apply({{k, g.ToScalar(k, v)}});
@@ -213,7 +243,13 @@ Scenario ReadScenario(InputReader r) {
   s.duration = r.Number("duration", 20.0, 0.0, 36000.0, true);
   s.dt = r.Number("dt", 1e-3, 1e-6, 0.05);
   if (s.duration / s.dt > 1e8) r.Fail("duration", root["duration"], "more than 1e8 steps");
+  if (s.dt > s.duration) {
+    std::ostringstream os;
+    os << "must not exceed 'duration' (" << s.duration << " s), got " << s.dt << " s";
+    r.Fail("dt", root["dt"].IsDefined() ? root["dt"] : root["duration"], os.str());
+  }
   s.wind.duration = std::max(s.wind.duration, s.duration + 1.0);  // Dryden table covers the run
+  CheckWind(r, s.wind);
   s.integrator = r.Choice("integrator", "rk4", {"rk4", "euler"});
   YAML::Node init = r.Get("initial");
   if (init.IsDefined()) {

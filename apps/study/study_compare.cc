@@ -78,11 +78,18 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
   const char* kOption[] = {"--gains-bsmc", "--gains-smc", "--gains-bsc"};
   for (int i = 0; i < 3; ++i) {
     std::error_code ec;
-    if (!fs::is_regular_file(items[i].gains, ec)) {
+    if (!fs::exists(items[i].gains, ec)) {
       throw ScenarioError(std::string("compare: key '") + kOption[i] +
                           "': file not found: " + items[i].gains);
     }
+    if (!fs::is_regular_file(items[i].gains, ec)) {
+      throw ScenarioError(std::string("compare: key '") + kOption[i] +
+                          "': not a regular file: " + items[i].gains);
+    }
   }
+  // Paths given on the command line are relative to the working folder: made absolute here so
+  // that the base scenario does not resolve them again against its own folder.
+  for (auto& it : items) it.gains = fs::absolute(it.gains).lexically_normal().string();
   std::vector<CompareRun> runs;
   const std::size_t n_stage = items.size();
   if (spec.hold) {

@@ -81,7 +81,9 @@ AxisValue WindValue(InputReader& r, const std::string& key, const YAML::Node& n)
     label = YamlFlow(copy);
   }
   // relative csv paths are relative to the sweep file
-  if (copy["csv"] && copy["csv"].IsScalar()) copy["csv"] = r.Resolve(copy["csv"].Scalar());
+  if (copy["csv"] && copy["csv"].IsScalar()) {
+    copy["csv"] = fs::absolute(r.Resolve(copy["csv"].Scalar())).lexically_normal().string();
+  }
   return {label, {"wind=" + YamlFlow(copy)}};
 }
 
@@ -95,7 +97,10 @@ AxisValue ControllerValue(InputReader& r, const std::string& key, const YAML::No
     YAML::Node cn = e.Get("controller");
     if (!cn.IsDefined()) e.Fail("controller", n, "required (bsmc, smc or bsc)");
     name = e.ToScalar("controller", cn);
+    // Absolute: the path is resolved once, against the sweep file's folder; the base scenario
+    // must not resolve it again against its own.
     gains = e.ExistingFile("gains");
+    if (!gains.empty()) gains = fs::absolute(gains).lexically_normal().string();
     label = e.String("label", "");
     e.Finish();
   } else {
@@ -204,10 +209,10 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
   }
   if (r.Has("set")) {
     InputReader st = r.Child("set");
-    for (auto it = st.node().begin(); it != st.node().end(); ++it) {
-      const std::string k = it->first.Scalar();
+    const YAML::Node& set = st.node();
+    for (const std::string& k : st.Keys()) {
       st.Get(k);
-      spec.base_overrides.push_back(k + "=" + YamlFlow(it->second));
+      spec.base_overrides.push_back(k + "=" + YamlFlow(set[k]));
     }
   }
   Scenario base;
@@ -287,7 +292,17 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
     }
     spec.axes.push_back(std::move(ax));
   }
-  if (grid_reader != nullptr) grid_reader->Finish();
+  if (grid_reader != nullptr) {
+    grid_reader->Finish();
+    // The grid is expanded in memory and flown point by point: bounded up front.
+    double flights = 1;
+    for (const auto& ax : spec.axes) flights *= static_cast<double>(ax.values.size());
+    if (flights > static_cast<double>(kMaxSweepFlights)) {
+      r.Fail("grid", r.node()["grid"],
+             "the grid has " + G10(flights) + " flights, above the limit of " +
+                 std::to_string(kMaxSweepFlights) + " flights per sweep");
+    }
+  }
 
   {
     YAML::Node n = r.Get("figures");

@@ -19,6 +19,9 @@
 
 namespace quadsim {
 
+// Flights per sweep grid (the product of the axis lengths), refused beyond (apps/studies/README.md).
+constexpr long long kMaxSweepFlights = 100000;
+
 // One value of a grid axis: the `--set` overrides it applies to the base scenario.
 struct AxisValue {
   std::string label;                   // e.g. "10", "thesis3", "smc", "bldc", "2"

@@ -92,8 +92,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
     YAML::Node n = r.Get("gains");
     spec.start_file = r.ExistingFile("gains");
     if (!spec.start_file.empty()) {
-      std::string error;
-      if (!LoadGainsFile(spec.start_file, spec.law, &spec.start, &error)) r.Fail("gains", n, error);
+      spec.start = LoadGains(spec.start_file, spec.law);
       if (spec.start.law() != spec.law) {
         r.Fail("gains", n, std::string("the gains file is for controller '") +
                                ToString(spec.start.law()) + "', the tune file says '" +
@@ -103,8 +102,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   }
   if (r.Has("gains_override")) {
     InputReader g = r.Child("gains_override");
-    for (auto it = g.node().begin(); it != g.node().end(); ++it) {
-      const std::string k = it->first.Scalar();
+    for (const std::string& k : g.Keys()) {
       YAML::Node v = g.Get(k);
       if (!v.IsDefined()) continue;
       const std::string error = spec.start.Apply({{k, g.ToScalar(k, v)}});
@@ -165,8 +163,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   spec.pso.upper = Eigen::VectorXd::Constant(static_cast<int>(spec.names.size()), hi);
   if (r.Has("bounds_override")) {
     InputReader b = r.Child("bounds_override");
-    for (auto it = b.node().begin(); it != b.node().end(); ++it) {
-      const std::string k = it->first.Scalar();
+    for (const std::string& k : b.Keys()) {
       YAML::Node v = b.Get(k);
       const auto pos = std::find(spec.names.begin(), spec.names.end(), k);
       if (pos == spec.names.end()) b.Fail(k, v, "not a tuned gain (see 'tune')");
@@ -227,11 +224,11 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       ts.label = fs::path(path).stem().string();
       if (e.Has("set")) {
         InputReader st = e.Child("set");
-        for (auto it = st.node().begin(); it != st.node().end(); ++it) {
-          const std::string k = it->first.Scalar();
+        const YAML::Node& set = st.node();
+        for (const std::string& k : st.Keys()) {
           st.Get(k);
-          sets.push_back(k + "=" + YamlFlow(it->second));
-          ts.label += " " + k + "=" + YamlFlow(it->second);
+          sets.push_back(k + "=" + YamlFlow(set[k]));
+          ts.label += " " + k + "=" + YamlFlow(set[k]);
         }
       }
       e.Finish();

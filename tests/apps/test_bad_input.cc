@@ -1,0 +1,358 @@
+// Bad input, as a hostile user gives it (issue 9): every case runs the built `quadsim` binary as a
+// child process and asserts exit status 2, a message naming the file, the line and the key, no
+// raw terminal control byte echoed, and nothing written into --out. One table of cases; the
+// few checks that are not "exit 2" (documented-valid inputs that must run) follow it.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "apps/io/scenario.h"
+#include "apps/study/study_sweep.h"
+#include "tests/apps/test_util.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(QUADSIM_BINARY_DIR) + "/apps/quadsim";
+const std::string kSource = QUADSIM_SOURCE_DIR;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), killed after 60 s so that a
+// hang fails the test instead of blocking the suite.
+Result Quadsim(const std::string& args, const std::string& cwd = ".") {
+  Result r;
+  const std::string cmd = "cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
+                          " 2>&1 </dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Q(const std::string& s) { return "'" + s + "'"; }
+
+class TempDir : public testing_util::TempDir {
+ public:
+  TempDir() : testing_util::TempDir("quadsim_test_bad_input") {}
+};
+
+// A tiny valid sweep and tune around a file `scn.yaml` in the same folder.
+const char* kScenario = "duration: 0.2\nvideo: {enabled: false}\nfigures: {enabled: false}\n";
+const char* kSweepHead = "base: scn.yaml\nplant: analytic\nfigures: false\n";
+const char* kTuneHead =
+    "controller: bsmc\ntune: [c_x]\npso: {swarm: 2, iterations: 1}\nverify: false\n"
+    "scenarios:\n  - {file: scn.yaml}\n";
+
+struct Case {
+  const char* name;
+  const char* command;  // run | sweep | tune | compare
+  // The file given to the command ("bad.yaml"): its text. For compare: unused.
+  std::string text;
+  // Extra files in the same folder: "name=text" pairs; text "@fifo" makes a named pipe.
+  std::vector<std::string> files;
+  const char* extra;  // extra arguments
+  const char* file;   // the file the message must name (relative to the folder; "" = bad.yaml)
+  const char* where;  // ":LINE:" (or ": --set ...")
+  const char* key;    // the key the message must name
+  const char* also;   // another substring of the message ("" = none)
+};
+
+std::ostream& operator<<(std::ostream& os, const Case& c) { return os << c.name; }
+
+std::string Big(std::size_t bytes) {
+  std::string s = "duration: 1\n";
+  while (s.size() < bytes) s += "# padding padding padding padding padding padding padding\n";
+  return s;
+}
+
+std::string Sweep(const std::string& rest) { return std::string(kSweepHead) + rest; }
+std::string Tune(const std::string& rest) { return std::string(kTuneHead) + rest; }
+const std::string kScn = std::string("scn.yaml=") + kScenario;
+
+const char* kIncludeModel =
+    "<mujoco model=\"inc\">\n  <include file=\"part.xml\"/>\n  <worldbody/>\n</mujoco>\n";
+
+std::vector<Case> Cases() {
+  std::vector<Case> c = {
+      // ---- scenario files: the contract as it stood
+      {"unknown_key", "run", "duration: 1\nspeed: 3\n", {}, "", "", ":2:", "speed", ""},
+      {"wrong_type", "run", "duration: 1\nvideo: {fps: fast}\n", {}, "", "", ":2:", "video.fps", ""},
+      {"dt_out_of_range", "run", "dt: 1\n", {}, "", "", ":1:", "dt", ""},
+      {"missing_model", "run", "model: missing.xml\n", {}, "", "", ":1:", "model", "missing.xml"},
+      {"missing_gains", "run", "duration: 1\n\ngains: nogains.yaml\n", {}, "", "", ":3:", "gains", ""},
+      {"bad_set_value", "run", kScenario, {}, "--set mass=heavy", "", ": --set mass=heavy", "mass", ""},
+      {"bad_set_key", "run", kScenario, {}, "--set nosuchkey=1", "", ": --set nosuchkey=1",
+       "nosuchkey", ""},
+      {"syntax", "run", "duration: 1\nvideo: [1, 2\n", {}, "", "", ":3:", "(syntax)", ""},
+      {"top_level_list", "run", "- 1\n- 2\n", {}, "", "", ":1:", "(top level)", ""},
+      {"unknown_trajectory", "run", "trajectory: {type: square}\n", {}, "", "", ":1:",
+       "trajectory.type", "square"},
+      {"negative_mass", "run", "mass: -1\n", {}, "", "", ":1:", "mass", ""},
+      {"odd_width", "run", "video:\n  width: 641\n", {}, "", "", ":2:", "video.width", "even"},
+      {"theta_limit", "run", "initial: {euler: [0, 2, 0]}\n", {}, "", "", ":1:", "initial.euler", ""},
+      {"steps_decreasing", "run",
+       "wind:\n  type: steps\n  steps:\n    - {t: 1, value: [0, 0, 1]}\n    - {t: 0.5, value: [0, 0, 1]}\n",
+       {}, "", "", ":5:", "wind.steps[1].t", "increase"},
+      {"too_many_steps", "run", "duration: 36000\ndt: 1e-6\n", {}, "", "", ":", "duration", "1e8"},
+      // ---- keys that are not plain strings (heap use-after-free before)
+      {"empty_flow_entry", "run", "duration: 1\ntrajectory: {type: circle, , radius: 1}\n", {}, "",
+       "", ":2:", "trajectory.~", "plain name"},
+      {"stray_colon_line", "run", "duration: 1\n: 3\n", {}, "", "", ":2:", "~", "plain name"},
+      {"null_key", "run", "duration: 1\n~: 1\n", {}, "", "", ":2:", "~", "plain name"},
+      {"list_key", "run", "duration: 1\n[a]: 1\n", {}, "", "", ":2:", "[a]", "plain name"},
+      {"map_key", "run", "duration: 1\n{a: 1}: 2\n", {}, "", "", ":2:", "{a: 1}", "plain name"},
+      {"list_key_in_gains_override", "run", "gains_override:\n  [k_x]: 1\n", {}, "", "", ":2:",
+       "gains_override.[k_x]", "plain name"},
+      {"null_key_in_trajectory", "run", "trajectory:\n  type: circle\n  ~: 2\n", {}, "", "", ":3:",
+       "trajectory.~", "plain name"},
+      {"list_key_in_switching", "run", "switching:\n  [x]: sat\n", {}, "", "", ":2:",
+       "switching.[x]", "plain name"},
+      {"null_key_in_wind", "run", "wind: {type: gust, ~: 1}\n", {}, "", "", ":1:", "wind.~",
+       "plain name"},
+      {"list_key_in_set", "run", kScenario, {}, "--set 'video={[a]: 1}'", "", ": --set", "video",
+       "plain name"},
+      // ---- duplicate keys (the value echoed was not the value flown)
+      {"duplicate_top", "run", "duration: 1\nmass: 2\nduration: 2\n", {}, "", "", ":3:", "duration",
+       "line 1"},
+      {"duplicate_nested", "run", "video:\n  fps: 10\n  fps: 20\n", {}, "", "", ":3:", "video.fps",
+       "line 2"},
+      {"duplicate_flow", "run", "trajectory: {type: circle, radius: 1, radius: 2}\n", {}, "", "",
+       ":1:", "trajectory.radius", "duplicate"},
+      // ---- limits
+      {"file_too_large", "run", Big(1100000), {}, "", "", ":0:", "(file)", "1 MB"},
+      {"deep_nesting", "run", "a: " + std::string(2000, '[') + std::string(2000, ']') + "\n", {},
+       "", "", ":1:", "", ""},
+      // ---- terminal control bytes from the input are escaped, never echoed raw
+      {"escape_in_key", "run", "dura\x1b[31mtion: 1\n", {}, "", "", ":1:", "dura\\x1b[31mtion", ""},
+      {"escape_in_value", "run", "controller: \"\x1b]0;owned\x07\"\n", {}, "", "", ":1:",
+       "controller", "\\x1b]0;owned\\x07"},
+      {"c1_in_value", "run", "integrator: \"a\xc2\x9b" "31m\"\n", {}, "", "", ":1:", "integrator",
+       "\\xc2\\x9b"},
+      // ---- names that would write outside --out
+      {"name_dotdot", "run", "name: ..\n", {}, "", "", ":1:", "name", ""},
+      {"name_dot", "run", "name: .\n", {}, "", "", ":1:", "name", ""},
+      {"name_slash", "run", "name: a/b\n", {}, "", "", ":1:", "name", ""},
+      {"name_backslash", "run", "name: 'a\\b'\n", {}, "", "", ":1:", "name", ""},
+      // ---- dt > duration flew zero steps and reported ok
+      {"dt_above_duration", "run", "duration: 0.01\ndt: 0.02\n", {}, "", "", ":2:", "dt",
+       "duration"},
+      // ---- wind CSV errors name the csv key, the csv file and its line
+      {"csv_missing", "run", "wind: {type: csv, csv: none.csv}\n", {}, "", "", ":1:", "wind.csv", ""},
+      {"csv_bad_header", "run", "wind: {type: csv, csv: w.csv}\n", {"w.csv=time,x,y,z\n0,1,2,3\n"},
+       "", "", ":1:", "wind.csv", "line 1"},
+      {"csv_bad_row", "run", "wind:\n  type: csv\n  csv: w.csv\n", {"w.csv=t,dx,dy,dz\n0,1,2,3\n1,a,2,3\n"},
+       "", "", ":3:", "wind.csv", "line 3"},
+      {"csv_no_rows", "run", "wind: {type: csv, csv: w.csv}\n", {"w.csv=t,dx,dy,dz\n"}, "", "",
+       ":1:", "wind.csv", "no data rows"},
+      {"csv_time_decreasing", "run", "wind: {type: csv, csv: w.csv}\n",
+       {"w.csv=t,dx,dy,dz\n1,0,0,0\n0,0,0,0\n"}, "", "", ":1:", "wind.csv", "line 3"},
+      // ---- Dryden at its limits built a 1.6 GB table first
+      {"dryden_table_limit", "run",
+       "duration: 36000\ndt: 0.05\nwind: {type: dryden, sigma: [1, 1, 1], sample_dt: 1e-5}\n", {},
+       "", "", ":3:", "wind.sample_dt", "4000000"},
+      // ---- named pipes (hung forever) and other non-regular files
+      {"fifo_gains", "run", "gains: g.yaml\n", {"g.yaml=@fifo"}, "", "", ":1:", "gains",
+       "not a regular file"},
+      {"fifo_csv", "run", "wind: {type: csv, csv: w.csv}\n", {"w.csv=@fifo"}, "", "", ":1:",
+       "wind.csv", "not a regular file"},
+      {"fifo_model", "run", "model: m.xml\n", {"m.xml=@fifo"}, "", "", ":1:", "model",
+       "not a regular file"},
+      {"folder_model", "run", "model: .\n", {}, "", "", ":1:", "model", "not a regular file"},
+      {"fifo_include", "run", "model: m.xml\n", {std::string("m.xml=") + kIncludeModel, "part.xml=@fifo"},
+       "", "", ":1:", "model", "part.xml"},
+      {"missing_include", "run", "model: m.xml\n", {std::string("m.xml=") + kIncludeModel}, "", "",
+       ":1:", "model", "part.xml"},
+      // ---- gains files (read by the one input reader: file, line and key of the gains file)
+      {"gains_unknown_gain", "run", "gains: g.yaml\n", {"g.yaml=controller: bsmc\nc_q: 3\n"}, "",
+       "g.yaml", ":2:", "c_q", ""},
+      {"gains_bad_value", "run", "gains: g.yaml\n", {"g.yaml=controller: bsmc\n\nc_x: fast\n"}, "",
+       "g.yaml", ":3:", "c_x", ""},
+      {"gains_duplicate", "run", "gains: g.yaml\n", {"g.yaml=c_x: 1\nc_x: 2\n"}, "", "g.yaml", ":2:",
+       "c_x", "line 1"},
+      {"gains_list_key", "run", "gains: g.yaml\n", {"g.yaml=[c_x]: 1\n"}, "", "g.yaml", ":1:",
+       "[c_x]", "plain name"},
+      {"gains_syntax", "run", "gains: g.yaml\n", {"g.yaml=c_x: [1\n"}, "", "g.yaml", ":2:",
+       "(syntax)", ""},
+      {"gains_other_law", "run", "controller: smc\ngains: g.yaml\n", {"g.yaml=controller: bsc\n"},
+       "", "", ":2:", "gains", "bsc"},
+      {"gains_nested", "run", "gains: g.yaml\n", {"g.yaml=c_x: {a: 1}\n"}, "", "g.yaml", ":1:",
+       "c_x", ""},
+      // ---- scenario file itself
+      {"fifo_scenario", "run", "@fifo", {}, "", "", ":0:", "(file)", "not a regular file"},
+      // ---- sweep files
+      {"sweep_unknown_key", "sweep", Sweep("speed: 1\n"), {kScn}, "", "", ":4:", "speed", ""},
+      {"sweep_missing_base", "sweep", "plant: analytic\n", {}, "", "", ":1:", "base", "required"},
+      {"sweep_fifo_base", "sweep", Sweep(""), {"scn.yaml=@fifo"}, "", "", ":1:", "base",
+       "not a regular file"},
+      {"sweep_fifo_file", "sweep", "@fifo", {}, "", "", ":0:", "(file)", "not a regular file"},
+      {"sweep_grid_limit", "sweep",
+       Sweep("grid:\n  mass: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]\n"
+             "  seed: [" + [] { std::string s; for (int i = 0; i < 6000; ++i) s += (i ? ", " : "") + std::to_string(i); return s; }() + "]\n"),
+       {kScn}, "", "", ":5:", "grid", "100000"},
+      {"sweep_null_key_in_set", "sweep", "base: scn.yaml\nset: {~: 1}\n", {kScn}, "", "", ":2:",
+       "set.~", "plain name"},
+      {"sweep_list_key_in_grid", "sweep", Sweep("grid:\n  [mass]: [1]\n"), {kScn}, "", "", ":5:",
+       "grid.[mass]", "plain name"},
+      {"sweep_list_key_in_wind", "sweep", Sweep("grid:\n  wind:\n    - {type: gust, [a]: 1}\n"),
+       {kScn}, "", "", ":6:", "grid.wind[0].[a]", "plain name"},
+      {"sweep_null_key_in_controller", "sweep",
+       Sweep("grid:\n  controller:\n    - {controller: smc, ~: 1}\n"), {kScn}, "", "", ":6:",
+       "grid.controller[0].~", "plain name"},
+      {"sweep_duplicate", "sweep", Sweep("plant: mujoco\n"), {kScn}, "", "", ":4:", "plant",
+       "line 2"},
+      {"sweep_too_large", "sweep", Big(1100000), {kScn}, "", "", ":0:", "(file)", "1 MB"},
+      {"sweep_escape", "sweep", Sweep("pla\x1bnt: 1\n"), {kScn}, "", "", ":4:", "pla\\x1bnt", ""},
+      {"sweep_bad_mass", "sweep", Sweep("grid: {mass: [1, -2]}\n"), {kScn}, "", "", ":4:",
+       "grid.mass[1]", "> 0"},
+      {"sweep_envelope_order", "sweep", Sweep("envelope: {min: 5, max: 1}\n"), {kScn}, "", "",
+       ":4:", "envelope.max", ""},
+      {"sweep_bad_set", "sweep", Sweep(""), {kScn}, "--set plant=matlab", "", ": --set plant=matlab",
+       "plant", ""},
+      {"sweep_base_bad_key", "sweep", Sweep(""), {"scn.yaml=duration: 1\nspeed: 2\n"}, "", "scn.yaml",
+       ":2:", "speed", ""},
+      // ---- tune files
+      {"tune_unknown_key", "tune", Tune("swarm_size: 3\n"), {kScn}, "", "", ":7:", "swarm_size", ""},
+      {"tune_missing_scenario", "tune", "controller: bsmc\nscenarios:\n  - {file: none.yaml}\n", {},
+       "", "", ":3:", "scenarios[0].file", "none.yaml"},
+      {"tune_list_key_in_gains_override", "tune", Tune("gains_override: {[c_x]: 1}\n"), {kScn}, "",
+       "", ":7:", "gains_override.[c_x]", "plain name"},
+      {"tune_null_key_in_bounds_override", "tune", Tune("bounds_override:\n  ~: [0, 1]\n"), {kScn},
+       "", "", ":8:", "bounds_override.~", "plain name"},
+      {"tune_list_key_in_set", "tune",
+       "controller: bsmc\nscenarios:\n  - file: scn.yaml\n    set: {[a]: 1}\n", {kScn}, "", "",
+       ":4:", "scenarios[0].set.[a]", "plain name"},
+      {"tune_duplicate", "tune", Tune("controller: smc\n"), {kScn}, "", "", ":7:", "controller",
+       "line 1"},
+      {"tune_fifo_file", "tune", "@fifo", {}, "", "", ":0:", "(file)", "not a regular file"},
+      {"tune_fifo_gains", "tune", Tune("gains: g.yaml\n"), {kScn, "g.yaml=@fifo"}, "", "", ":7:",
+       "gains", "not a regular file"},
+      {"tune_fifo_scenario", "tune", Tune(""), {"scn.yaml=@fifo"}, "", "", ":6:",
+       "scenarios[0].file", "not a regular file"},
+      {"tune_gains_file_bad", "tune", Tune("gains: g.yaml\n"), {kScn, "g.yaml=c_q: 1\n"}, "",
+       "g.yaml", ":1:", "c_q", ""},
+      {"tune_bounds", "tune", Tune("bounds: [-1, 10]\n"), {kScn}, "", "", ":7:", "bounds", ">= 0"},
+      // ---- compare: files given as options
+      {"compare_gains_fifo", "compare", "", {"g.yaml=@fifo"}, "--gains-smc g.yaml", "g.yaml", "",
+       "--gains-smc", "not a regular file"},
+      {"compare_gains_bad", "compare", "", {"g.yaml=controller: smc\nk_q: 1\n"},
+       "--gains-smc g.yaml", "g.yaml", ":2:", "k_q", ""},
+      {"compare_zoom_outside", "compare", "", {}, "--zoom 10,10.1", "compare", "", "--zoom",
+       "outside the run"},
+      {"compare_scenario_bad", "compare", "", {"s.yaml=speed: 1\n"}, "--scenario s.yaml", "s.yaml",
+       ":1:", "speed", ""},
+  };
+  return c;
+}
+
+class BadInput : public ::testing::TestWithParam<Case> {};
+
+TEST_P(BadInput, ExitsTwoNamingFileLineAndKeyAndWritesNothing) {
+  const Case& c = GetParam();
+  TempDir tmp;
+  for (const std::string& f : c.files) {
+    const auto eq = f.find('=');
+    const std::string name = f.substr(0, eq), text = f.substr(eq + 1);
+    if (text == "@fifo") {
+      ASSERT_EQ(::mkfifo(tmp.Path(name).c_str(), 0600), 0);
+    } else {
+      tmp.Write(name, text);
+    }
+  }
+  const std::string cmd = c.command;
+  std::string args = cmd;
+  if (cmd != "compare") {
+    if (c.text == "@fifo") {
+      ASSERT_EQ(::mkfifo(tmp.Path("bad.yaml").c_str(), 0600), 0);
+    } else {
+      tmp.Write("bad.yaml", c.text);
+    }
+    args += " bad.yaml";
+  }
+  args += " --out out --quiet";
+  if (cmd == "run") args += " --no-video";
+  if (cmd == "compare") args += " --plant analytic --no-hold --duration 0.5";
+  args += std::string(" ") + c.extra;
+  const Result r = Quadsim(args, tmp.path());
+  const std::string file = std::string(c.file).empty() ? "bad.yaml" : c.file;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(file), std::string::npos) << "file " << file << " not named: " << r.output;
+  EXPECT_NE(r.output.find(file + c.where), std::string::npos)
+      << "'" << file << c.where << "' not in: " << r.output;
+  EXPECT_NE(r.output.find(std::string("key '") + c.key), std::string::npos)
+      << "key '" << c.key << "' not named: " << r.output;
+  EXPECT_NE(r.output.find(c.also), std::string::npos) << "'" << c.also << "' not in: " << r.output;
+  for (char ch : r.output) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if ((u < 0x20 && ch != '\n') || u == 0x7f) {
+      ADD_FAILURE() << "raw control byte " << int(u) << " in: " << r.output;
+      break;
+    }
+  }
+  EXPECT_EQ(r.output.find("\xc2\x9b"), std::string::npos) << "raw C1 control in the message";
+  EXPECT_FALSE(fs::exists(tmp.Path("out"))) << "output folder written: " << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadInput, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(BadInputSuite, HasAtLeastSixtyCases) { EXPECT_GE(Cases().size(), 60u); }
+
+}  // namespace
+}  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// ---- documented-valid inputs that must run (issue 9, "Found")
+
+// The shipped studies name files relative to the study file; the paths are resolved once (they
+// were resolved again against the base scenario's folder: "apps/scenarios/apps/studies/...").
+TEST(ValidInput, ShippedStudiesParseAsTheReadmeCallsThem) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(kSource);
+  for (const char* f : {"apps/studies/envelope_tuned.yaml", "apps/studies/grid.yaml",
+                        "apps/studies/envelope.yaml", "apps/studies/mass.yaml"}) {
+    try {
+      const SweepSpec spec = LoadSweepSpec(f, {});
+      EXPECT_FALSE(spec.axes.empty()) << f;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << f << ": " << e.what();
+    }
+  }
+  fs::current_path(cwd);
+}
+
+// compare with a gains file relative to the working folder, and a run shorter than the default
+// zoom window (10-10.1 s): both ran into "file not found" / "gnuplot failed" before.
+TEST(ValidInput, CompareWithRelativeGainsAndShortDuration) {
+  TempDir tmp;
+  const Result r = Quadsim("compare --plant analytic --no-hold --duration 5 --heavy-mass 0 "
+                           "--gains-smc apps/gains/smc.yaml --threads 2 --quiet --out " +
+                               Q(tmp.Path("out")),
+                           kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.Path("out/compare.csv")));
+  EXPECT_TRUE(fs::exists(tmp.Path("out/compare_controls_zoom.png")));
+}
+
+}  // namespace
+}  // namespace quadsim
