@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -14,10 +15,14 @@ int DefaultThreadCount() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
+int ThreadsFor(int n, int threads) {
+  if (threads <= 0) threads = DefaultThreadCount();
+  return std::max(1, std::min({threads, n, kMaxThreads}));
+}
+
 void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
   if (n <= 0) return;
-  if (threads <= 0) threads = DefaultThreadCount();
-  threads = std::min(threads, n);
+  threads = ThreadsFor(n, threads);
   std::atomic<int> next{0};
   std::atomic<bool> failed{false};
   std::mutex mu;
@@ -43,8 +48,17 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
     worker();
   } else {
     std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    pool.reserve(threads - 1);
+    // The calling thread is a worker too; a thread the system refuses (std::system_error) is
+    // not fatal: the started ones share its jobs, and every started thread is joined.
+    for (int t = 1; t < threads; ++t) {
+      try {
+        pool.emplace_back(worker);
+      } catch (const std::system_error&) {
+        break;
+      }
+    }
+    worker();
     for (auto& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);

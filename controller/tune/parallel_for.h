@@ -10,7 +10,15 @@ namespace quadsim {
 // Threads to use by default: the hardware concurrency (at least 1).
 int DefaultThreadCount();
 
-// Calls fn(i) for every i in [0, n) on min(threads, n) threads (threads <= 0: DefaultThreadCount).
+// At most this many threads (a larger request is clamped; apps/studies/README.md).
+constexpr int kMaxThreads = 256;
+
+// The threads ParallelFor uses for n jobs: min(threads, n, kMaxThreads), threads <= 0 meaning
+// DefaultThreadCount(); at least 1.
+int ThreadsFor(int n, int threads);
+
+// Calls fn(i) for every i in [0, n) on ThreadsFor(n, threads) threads. When the system refuses
+// to start a thread, the threads already started (at least the calling one) do all the jobs.
 // Jobs are handed out in index order; fn must write its result into slot i of a pre-sized
 // container and not depend on other jobs. If a job throws, the remaining jobs are skipped and
 // the first exception (lowest index among those thrown) is rethrown after all threads joined.
