@@ -1,5 +1,9 @@
 #include "apps/render/video.h"
 
+#include <unistd.h>
+
+#include <atomic>
+
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -52,9 +56,20 @@ struct VideoWriter::Impl {
   int encoded = 0;          // frames encoded by the worker
 };
 
+namespace {
+
+// "<path>.tmp.<pid>.<n>": unique per process and writer, so two runs (or two writers of one
+// process) never share a temporary file.
+std::string TempName(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+}  // namespace
+
 VideoWriter::VideoWriter(const std::string& path, int width, int height,
                          const VideoOptions& options)
-    : path_(path), tmp_path_(path + ".tmp"), width_(width), height_(height), options_(options) {
+    : path_(path), tmp_path_(TempName(path)), width_(width), height_(height), options_(options) {
   if (path.empty()) throw std::invalid_argument("VideoWriter: empty path");
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0) {
     throw std::invalid_argument("VideoWriter(" + path + "): width and height must be positive "
