@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/out_dir.h"
+#include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "apps/study/study_compare.h"
 #include "controller/sim/metrics.h"
@@ -70,16 +72,17 @@ int RunCompareCommand(CompareCliOptions o) {
     spec.zoom_t0 = 0.5 * (duration - width);
     spec.zoom_t1 = spec.zoom_t0 + width;
   }
-  const std::string dir = o.out.empty() ? (fs::path("out") / "compare").string() : o.out;
-  bool created = false;
+  const std::string out_dir = o.out.empty() ? (fs::path("out") / "compare").string() : o.out;
+  std::unique_ptr<StagedOutputDir> out;
   try {
-    created = PrepareOutputDir(dir);
+    out = std::make_unique<StagedOutputDir>(out_dir);
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "quadsim compare: key '--out': %s\n", e.what());
+    std::fprintf(stderr, "quadsim compare: key '--out': %s\n", EscapeControl(e.what()).c_str());
     return kExitBadInput;
   }
+  const std::string dir = out->stage();  // committed into out_dir when the flights are written
   const bool show = !o.quiet && isatty(STDERR_FILENO);
-  const int threads = o.threads > 0 ? o.threads : DefaultThreadCount();
+  const int threads = ThreadsFor(kMaxThreads, o.threads);
   if (show) {
     std::fprintf(stderr, "quadsim compare: %zu flights of %.0f s on the %s plant, %d thread(s)\n",
                  runs.size(), runs.front().scenario.duration, ToString(spec.plant), threads);
@@ -88,10 +91,11 @@ int RunCompareCommand(CompareCliOptions o) {
   try {
     RunCompare(&runs, spec, threads);
     files = WriteCompareOutputs(dir, spec, runs);
+    out->Commit();
+    for (auto& f : files) f = out->Final(f);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
-    std::error_code ec;
-    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    std::fprintf(stderr, "quadsim: internal error: %s\n", EscapeControl(e.what()).c_str());
+    out.reset();  // nothing left behind: the staging folder goes, and the folder if it was new
     return kExitInternal;
   }
   std::printf("\n  %-14s %6s %-9s", "controller", "mass", "status");

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/out_dir.h"
+#include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
@@ -94,18 +96,18 @@ int RunCommand(const RunCliOptions& o) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
   }
-  const std::string dir = o.out.empty() ? (fs::path("out") / s.name).string() : o.out;
-  bool created = false;
+  const std::string out_dir = o.out.empty() ? (fs::path("out") / s.name).string() : o.out;
+  std::unique_ptr<StagedOutputDir> out;
   try {
-    created = PrepareOutputDir(dir);
+    out = std::make_unique<StagedOutputDir>(out_dir);
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", o.scenario.c_str(), e.what());
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.scenario).c_str(),
+                 EscapeControl(e.what()).c_str());
     return kExitBadInput;
   }
-  auto cleanup = [&] {
-    std::error_code ec;
-    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
-  };
+  // The run writes into the staging folder; Commit() puts the files in place (apps/cli/out_dir.h).
+  const std::string dir = out->stage();
+  auto cleanup = [&] { out.reset(); };
 
   const bool show = !o.quiet && isatty(STDERR_FILENO);
   const bool video = !o.no_video && s.video.enabled;
@@ -136,7 +138,7 @@ int RunCommand(const RunCliOptions& o) {
   }
 
   std::vector<std::string> files;
-  if (show) std::fprintf(stderr, "quadsim: writing outputs to %s\n", dir.c_str());
+  if (show) std::fprintf(stderr, "quadsim: writing outputs to %s\n", out_dir.c_str());
   try {
     if (video && r.frames > 0) {
       files.push_back(ro.video_path);
@@ -157,10 +159,10 @@ int RunCommand(const RunCliOptions& o) {
       }
       for (const auto& f : WriteFigures(dir, r.timeseries, s, note)) files.push_back(f);
     }
+    out->Commit();
+    for (auto& f : files) f = out->Final(f);
   } catch (const std::exception& e) {
-    // No half-written output: drop what this run wrote (the folder too if it made it).
-    std::error_code ec;
-    for (const auto& f : files) fs::remove(f, ec);
+    // No half-written output: the staging folder goes (the folder too if this run made it).
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     return kExitInternal;

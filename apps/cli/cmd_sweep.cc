@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/out_dir.h"
+#include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "apps/study/study_sweep.h"
 #include "controller/sim/metrics.h"
@@ -39,21 +41,20 @@ int RunSweepCommand(const SweepCliOptions& o) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
   }
-  const std::string dir =
+  const std::string out_dir =
       o.out.empty() ? (fs::path("out") / "sweep" / fs::path(o.file).stem()).string() : o.out;
-  bool created = false;
+  std::unique_ptr<StagedOutputDir> out;
   try {
-    created = PrepareOutputDir(dir);
+    out = std::make_unique<StagedOutputDir>(out_dir);
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", o.file.c_str(), e.what());
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
+                 EscapeControl(e.what()).c_str());
     return kExitBadInput;
   }
-  auto cleanup = [&] {
-    std::error_code ec;
-    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
-  };
+  const std::string dir = out->stage();  // committed into out_dir when the sweep finished
+  auto cleanup = [&] { out.reset(); };
   const bool show = !o.quiet && isatty(STDERR_FILENO);
-  const int threads = o.threads > 0 ? o.threads : DefaultThreadCount();
+  const int threads = ThreadsFor(kMaxThreads, o.threads);
   auto progress = [&](const SweepProgress& p) {
     if (!show) return;
     const double frac = p.total > 0 ? std::min(1.0, static_cast<double>(p.done) / p.total) : 1.0;
@@ -114,10 +115,12 @@ int RunSweepCommand(const SweepCliOptions& o) {
     j["threads"] = threads;
     j["wall_time"] = wall;
     j["envelope"] = spec.envelope.enabled;
+    for (auto& f : files) f = out->Final(f);
     j["outputs"] = files;
     const std::string sj = (fs::path(dir) / "sweep.json").string();
     WriteJson(sj, j);
-    files.push_back(sj);
+    files.push_back(out->Final(sj));
+    out->Commit();
     std::printf("\n  %.1f s wall on %d thread(s)\n  outputs:\n", wall, threads);
     for (const auto& f : files) std::printf("    %s\n", f.c_str());
   } catch (const ScenarioError& e) {

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/out_dir.h"
+#include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "apps/study/study_tune.h"
 #include "controller/sim/metrics.h"
@@ -53,17 +55,19 @@ int RunTuneCommand(const TuneCliOptions& o) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
   }
-  const std::string dir =
+  const std::string out_dir =
       o.out.empty() ? (fs::path("out") / "tune" / fs::path(o.file).stem()).string() : o.out;
-  bool created = false;
+  std::unique_ptr<StagedOutputDir> out;
   try {
-    created = PrepareOutputDir(dir);
+    out = std::make_unique<StagedOutputDir>(out_dir);
   } catch (const OutputError& e) {
-    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", o.file.c_str(), e.what());
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
+                 EscapeControl(e.what()).c_str());
     return kExitBadInput;
   }
+  const std::string dir = out->stage();  // committed into out_dir when the tune finished
   const bool show = !o.quiet && isatty(STDERR_FILENO);
-  const int threads = o.threads > 0 ? o.threads : DefaultThreadCount();
+  const int threads = ThreadsFor(kMaxThreads, o.threads);
   if (show) {
     std::fprintf(stderr,
                  "quadsim tune: %s, %zu gains, %zu scenario(s), swarm %d x %d iterations, "
@@ -88,15 +92,15 @@ int RunTuneCommand(const TuneCliOptions& o) {
     result = RunTune(spec, threads, progress);
     if (show) std::fprintf(stderr, "\n");
     files = WriteTuneOutputs(dir, spec, result);
+    out->Commit();
+    for (auto& f : files) f = out->Final(f);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%squadsim: %s\n", show ? "\n" : "", e.what());
-    std::error_code ec;
-    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    out.reset();
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%squadsim: internal error: %s\n", show ? "\n" : "", e.what());
-    std::error_code ec;
-    if (created && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    out.reset();
     return kExitInternal;
   }
   std::printf("\n%s tuned on the %s plant in %.1f s (%lld flights, %d threads)\n",

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -352,6 +353,60 @@ TEST(ValidInput, CompareWithRelativeGainsAndShortDuration) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(tmp.Path("out/compare.csv")));
   EXPECT_TRUE(fs::exists(tmp.Path("out/compare_controls_zoom.png")));
+}
+
+}  // namespace
+}  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// `--threads 100000` is documented-valid: it aborted (thread creation failed and the started
+// threads were never joined). Threads are clamped to kMaxThreads and to the number of jobs.
+TEST(ValidInput, HugeThreadCountIsClampedAndEveryJobRuns) {
+  EXPECT_EQ(ThreadsFor(1000000, 100000), kMaxThreads);
+  EXPECT_EQ(ThreadsFor(3, 100000), 3);
+  EXPECT_EQ(ThreadsFor(0, 5), 1);
+  std::vector<int> done(5000, 0);
+  ParallelFor(5000, 100000, [&](int i) { done[i] = i + 1; });
+  for (int i = 0; i < 5000; ++i) ASSERT_EQ(done[i], i + 1) << i;
+
+  TempDir tmp;
+  tmp.Write("scn.yaml", kScenario);
+  tmp.Write("s.yaml", Sweep("grid: {mass: [1, 1.5, 2]}\n"));
+  const Result r = Quadsim("sweep s.yaml --threads 100000 --quiet --out out", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.Path("out/runs.csv")));
+}
+
+}  // namespace
+}  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+std::vector<std::string> Names(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// An existing --out folder kept an earlier run's files beside the new ones: the second run
+// (no figures) must leave only its own outputs, and the user's own file untouched.
+TEST(ValidInput, RerunIntoAnExistingOutFolderLeavesOnlyTheNewOutputs) {
+  TempDir tmp;
+  tmp.Write("scn.yaml", "duration: 0.3\nvideo: {enabled: false}\n");
+  tmp.Write("out/notes.txt", "mine\n");
+  Result r = Quadsim("run scn.yaml --no-video --quiet --out out", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.Path("out/position.png")) || Names(tmp.Path("out")).size() > 4)
+      << "the first run writes figures";
+  r = Quadsim("run scn.yaml --no-video --quiet --out out --set figures.enabled=false", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(Names(tmp.Path("out")),
+            (std::vector<std::string>{".quadsim-outputs", "metrics.json", "notes.txt",
+                                      "timeseries.csv"}));
 }
 
 }  // namespace

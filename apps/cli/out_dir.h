@@ -1,0 +1,43 @@
+// The --out folder of the commands: every run writes into a fresh staging folder inside it
+// (".quadsim-partial.<pid>.<n>") and, when it finished, replaces what the previous run wrote
+// there (named by the manifest ".quadsim-outputs" that every run leaves) with its own files, so
+// that a new run never leaves an earlier run's files beside the new ones. Files the user put
+// into the folder are not touched. A run that fails removes its staging folder (and the
+// folder itself if it created it and it is empty): nothing is left behind.
+#ifndef QUADSIM_APPS_CLI_OUT_DIR_H_
+#define QUADSIM_APPS_CLI_OUT_DIR_H_
+
+#include <string>
+#include <vector>
+
+namespace quadsim {
+
+class StagedOutputDir {
+ public:
+  // Creates `dir` if needed and the staging folder in it. Throws OutputError
+  // (apps/io/outputs.h) when the folder cannot be used.
+  explicit StagedOutputDir(std::string dir);
+  // Not committed: removes the staging folder, and `dir` if this object created it and it is
+  // empty.
+  ~StagedOutputDir();
+  StagedOutputDir(const StagedOutputDir&) = delete;
+  StagedOutputDir& operator=(const StagedOutputDir&) = delete;
+
+  // Where the run writes its files.
+  const std::string& stage() const { return stage_; }
+  const std::string& dir() const { return dir_; }
+  // The final path of a path inside stage() (other paths unchanged).
+  std::string Final(const std::string& staged_path) const;
+  // Removes the entries the manifest of the previous run names, moves the staged entries into
+  // dir() and writes the new manifest. Throws OutputError.
+  void Commit();
+
+ private:
+  std::string dir_, stage_;
+  bool created_ = false;
+  bool committed_ = false;
+};
+
+}  // namespace quadsim
+
+#endif  // QUADSIM_APPS_CLI_OUT_DIR_H_
