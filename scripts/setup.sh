@@ -7,6 +7,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev gnuplot-nox
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do
