@@ -447,5 +447,142 @@ TEST(GuardTrajectory, CirclePhaseAndDirectionAreTheThesis) {
   EXPECT_NEAR(shifted->At(0.0).p.y(), 0.5 + 0.5 * std::sin(0.3), 1e-15);
 }
 
+// ------------------------------------------------------------------------------------------
+// The attitude terms of (4.35) at non-zero body rates: with eta_dot = T_M^-1 w, the documented
+// tau = I .* (T_M (a_eta - d(T_M^-1)/dt w) - A), where A is the rigid-body and rotor
+// gyroscopic acceleration of (3.26): I w_dot = -w x (I w) - J_r Omega_r (w x e_z) + tau, i.e.
+//   A = ((I_y - I_z) q r - J_r Omega_r q) / I_x, ((I_z - I_x) p r + J_r Omega_r p) / I_y,
+//       (I_x - I_y) p q / I_z,   Omega_r = sum_i yaw_sign_i Omega_i.
+// d(T_M^-1)/dt is taken here by a central difference along eta_dot (h = 1e-6: error ~h^2).
+TEST(GuardLawRates, AttitudeTorqueAtNonZeroRatesIsEquation435) {
+  Gains g(ControlLaw::kBsc);
+  for (int ch = 0; ch < 6; ++ch) {
+    g.Set(0, ch, 1.1 + 0.3 * ch);
+    g.Set(1, ch, 2.3 + 0.2 * ch);
+  }
+  const Airframe af = Airframe::Thesis();
+  CascadeController c(af, g);
+  c.Reset();
+  State x;
+  x.p_W << 0.0, 0.0, 3.0;
+  x.euler << 0.2, -0.15, 0.4;
+  x.w_B << 0.9, -0.7, 1.3;  // rad/s
+  Reference r;
+  r.p = x.p_W;  // no position error: a_x = a_y = 0 -> phi_des = theta_des = 0
+  r.psi = 0.1;
+  r.psi_dot = 0.3;
+  const Eigen::Vector4d omega(420.0, 300.0, 380.0, 350.0);  // Omega_r = 420 - 300 + 380 - 350
+  const ControlOutput out = c.Compute(0.0, x, r, omega);
+  ASSERT_TRUE(out.valid);
+  ASSERT_NEAR(out.euler_des.x(), 0.0, 1e-15);
+  ASSERT_NEAR(out.euler_des.y(), 0.0, 1e-15);
+
+  const Eigen::Vector3d eta = x.euler, w = x.w_B, I = af.inertia;
+  const Eigen::Vector3d eta_dot = EulerRateFromBodyRate(eta) * w;
+  const Eigen::Vector3d e(eta.x(), eta.y(), Wrap(eta.z() - r.psi));
+  const Eigen::Vector3d ed(eta_dot.x(), eta_dot.y(), eta_dot.z() - r.psi_dot);
+  Eigen::Vector3d a_eta;
+  for (int i = 0; i < 3; ++i) a_eta[i] = ExpectedAccel(ControlLaw::kBsc, g, 3 + i, e[i], ed[i], 0.0);
+  const double h = 1e-6;
+  const Eigen::Matrix3d tinv_dot =
+      (EulerRateFromBodyRate(eta + h * eta_dot) - EulerRateFromBodyRate(eta - h * eta_dot)) / (2 * h);
+  const double omega_r = omega[0] - omega[1] + omega[2] - omega[3];
+  const double jr = af.j_r;
+  const Eigen::Vector3d A(((I.y() - I.z()) * w.y() * w.z() - jr * omega_r * w.y()) / I.x(),
+                          ((I.z() - I.x()) * w.x() * w.z() + jr * omega_r * w.x()) / I.y(),
+                          (I.x() - I.y()) * w.x() * w.y() / I.z());
+  const Eigen::Vector3d tau =
+      I.cwiseProduct(BodyRateFromEulerRate(eta) * (a_eta - tinv_dot * w) - A);
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_LT(std::abs(tau[i]), af.RollPitchTorqueMax());
+    // the central difference (h^2 times a third derivative of order 1: 1e-12) and round-off:
+    // 1e-8 relative
+    EXPECT_NEAR(out.torque[i], tau[i], 1e-8 * std::max(1e-3, std::abs(tau[i])));
+  }
+  // the rotor gyroscopic part is far above that tolerance at this state
+  EXPECT_GT(std::abs(jr * omega_r * w.y()), 1e-4 * std::abs(tau.x()));
+}
+
+// ------------------------------------------------------------------------------------------
+// The documented trajectory defaults (apps/scenarios/README.md "trajectory"): unset parameters
+// keep the thesis values, and each type is its closed form.
+TEST(GuardTrajectory, DefaultsAreTheDocumentedThesisValues) {
+  std::string error;
+  auto make = [&](const std::string& type) {
+    auto t = MakeTrajectory(type, {}, &error);
+    EXPECT_TRUE(t) << error;
+    return t;
+  };
+  const auto sp = make("setpoint");
+  const auto ci = make("circle");
+  const auto ei = make("eight");
+  const auto he = make("helix");
+  ASSERT_TRUE(sp && ci && ei && he);
+  for (double t : {0.0, 0.7, 3.3, 12.0}) {
+    SCOPED_TRACE(t);
+    EXPECT_EQ(sp->At(t).p, Eigen::Vector3d(2, 2, 4));
+    const double wc = 2 * kPi / 40;
+    EXPECT_LT((ci->At(t).p -
+               Eigen::Vector3d(0.5 * std::cos(wc * t), 0.5 + 0.5 * std::sin(wc * t), 3)).norm(),
+              1e-15);
+    EXPECT_LT((ei->At(t).p - Eigen::Vector3d(std::cos(t), 0.5 * std::sin(2 * t), 2)).norm(), 1e-15);
+    const double c = std::cos(0.05 * t), s = std::sin(0.05 * t);
+    EXPECT_LT((he->At(t).p - Eigen::Vector3d(c - c * c * c, s - s * s * s, 0.3 * t)).norm(), 1e-15);
+    for (const auto* tr : {sp.get(), ci.get(), ei.get(), he.get()}) EXPECT_EQ(tr->At(t).psi, 0.0);
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// The steps and gust winds are their closed forms (wind.h): steps hold value k from time k on
+// (zero before the first); the gust is A_i sin(omega t + phase_i) per axis.
+TEST(GuardWind, StepsAndGustAreTheirClosedForms) {
+  WindConfig steps;
+  steps.type = "steps";
+  steps.step_times = {1.0, 2.5, 4.0};
+  steps.step_values = {{1, 0, 0}, {0, -2, 0}, {0, 0, 3}};
+  std::string error;
+  const auto sw = steps.Make(&error);
+  ASSERT_TRUE(sw) << error;
+  const Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  EXPECT_EQ(sw->Accel_W(0.0, p), Eigen::Vector3d::Zero());
+  EXPECT_EQ(sw->Accel_W(0.999, p), Eigen::Vector3d::Zero());
+  EXPECT_EQ(sw->Accel_W(1.0, p), Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(sw->Accel_W(2.49, p), Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(sw->Accel_W(2.5, p), Eigen::Vector3d(0, -2, 0));
+  EXPECT_EQ(sw->Accel_W(3.9, p), Eigen::Vector3d(0, -2, 0));
+  EXPECT_EQ(sw->Accel_W(4.0, p), Eigen::Vector3d(0, 0, 3));
+  EXPECT_EQ(sw->Accel_W(100.0, p), Eigen::Vector3d(0, 0, 3));
+
+  WindConfig gust;
+  gust.type = "gust";
+  gust.amplitude << 2, 3, 5;
+  gust.omega = 0.3;
+  gust.phase << 0.1, -0.4, 1.2;
+  const auto gw = gust.Make(&error);
+  ASSERT_TRUE(gw) << error;
+  for (double t : {0.0, 1.3, 7.0, 40.0}) {
+    const Eigen::Vector3d d = gw->Accel_W(t, p);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(d[i], gust.amplitude[i] * std::sin(0.3 * t + gust.phase[i]), 1e-15)
+          << t << " " << i;
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Gains files: "key: value" with quotes stripped exactly and '#' comments after whitespace.
+TEST(GuardGainsFile, QuotesAndCommentsAreStrippedExactly) {
+  std::map<std::string, std::string> kv;
+  std::string error;
+  ASSERT_TRUE(ParseFlatKeyValue("# header\nswitch_x: 'sat'   # comment\nc_x: \"3.5\"\nk_x: 2#x\n",
+                                "g.yaml", &kv, &error))
+      << error;
+  EXPECT_EQ(kv["switch_x"], "sat");
+  EXPECT_EQ(kv["c_x"], "3.5");
+  EXPECT_EQ(kv["k_x"], "2#x");  // '#' not after whitespace is part of the value
+  EXPECT_EQ(kv.size(), 3u);
+}
+
 }  // namespace
 }  // namespace quadsim
