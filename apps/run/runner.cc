@@ -468,9 +468,12 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
 
 std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& plant) {
   FlightLoopConfig config;
-  config.controller = s.controller;
-  config.gains = s.gains.ToParamMap();
-  config.gains.erase("controller");
+  ControlLaw law;
+  if (!ParseControlLaw(s.controller, &law) || law != s.gains.law()) {
+    throw ScenarioError(s.file + ": key 'controller': '" + s.controller +
+                        "' does not match the law of its gains (" + ToString(s.gains.law()) + ")");
+  }
+  config.gains = s.gains;
   config.trajectory = s.trajectory;
   config.trajectory_params = s.trajectory_params;
   config.airframe = plant;

@@ -175,16 +175,25 @@ std::unique_ptr<CascadeController> MakeController(const std::string& name,
     *error = "controller: unknown controller '" + name + "' (bsmc, smc, bsc)";
     return nullptr;
   }
+  Gains gains(law);
+  const std::string err = gains.Apply(params);
+  if (!err.empty()) {
+    *error = "controller " + name + ": " + err;
+    return nullptr;
+  }
+  return MakeController(gains, airframe, error);
+}
+
+std::unique_ptr<CascadeController> MakeController(const Gains& gains, const Airframe& airframe,
+                                                  std::string* error) {
   const std::string af = airframe.Validate();
   if (!af.empty()) {
     *error = "controller airframe: " + af;
     return nullptr;
   }
-  Gains gains(law);
-  std::string err = gains.Apply(params);
-  if (err.empty()) err = gains.Validate();
+  const std::string err = gains.Validate();
   if (!err.empty()) {
-    *error = "controller " + name + ": " + err;
+    *error = std::string("controller ") + ToString(gains.law()) + ": " + err;
     return nullptr;
   }
   return std::make_unique<CascadeController>(airframe, gains);

@@ -76,6 +76,11 @@ class CascadeController : public Controller {
   DesiredAngleDifferentiator differentiator_;
 };
 
+// Builds the controller of gains.law() with those gains. Returns null and sets *error naming the
+// offending gain or airframe parameter when they do not validate.
+std::unique_ptr<CascadeController> MakeController(const Gains& gains, const Airframe& airframe,
+                                                  std::string* error);
+
 // Builds "bsmc" | "smc" | "bsc" with that law's defaults overridden by `params` (gain names and
 // options of controller/control/gains.h). Returns null and sets *error naming the key on bad input.
 std::unique_ptr<CascadeController> MakeController(const std::string& name,

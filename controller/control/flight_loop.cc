@@ -16,7 +16,7 @@ FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
 std::unique_ptr<FlightLoop> FlightLoop::Create(const FlightLoopConfig& config,
                                                std::string* error) {
   std::unique_ptr<Controller> controller =
-      MakeController(config.controller, config.airframe, config.gains, error);
+      MakeController(config.gains, config.airframe, error);
   if (!controller) return nullptr;
   std::unique_ptr<Trajectory> trajectory =
       MakeTrajectory(config.trajectory, config.trajectory_params, error);

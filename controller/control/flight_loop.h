@@ -31,6 +31,7 @@
 #include "controller/vehicle/allocation.h"
 #include "controller/vehicle/actuator.h"
 #include "controller/control/controller.h"
+#include "controller/control/gains.h"
 #include "controller/vehicle/state.h"
 #include "controller/trajectory/trajectory.h"
 
@@ -64,10 +65,9 @@ struct FlightSample {
 
 // What a FlightLoop is built from (see FlightLoop::Create).
 struct FlightLoopConfig {
-  std::string controller = "bsmc";  // bsmc | smc | bsc
-  // Gain and option overrides by name (Gains::Names() of the controller; see controller/control/gains.h).
-  // Unset gains keep the controller's defaults (for bsmc: thesis Table 5-2).
-  ParamMap gains;
+  // The control law and its gains and options (controller/control/gains.h), typed; Create
+  // validates them. Default: BSMC with the thesis Table 5-2 gains.
+  Gains gains;
   std::string trajectory = "setpoint";  // setpoint | circle | eight | helix | waypoints
   ParamMap trajectory_params;           // see controller/trajectory/trajectories.h
   // The airframe the CONTROLLER believes (mass told, inertia, K_T, ...). The plant may differ.

@@ -111,9 +111,7 @@ BENCHMARK(BM_Flight)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 void BM_FlightAnalytic(benchmark::State& state) {
   const Scenario s = FlightScenario();
   FlightLoopConfig cfg;
-  cfg.controller = s.controller;
-  cfg.gains = s.gains.ToParamMap();
-  cfg.gains.erase("controller");
+  cfg.gains = s.gains;
   cfg.trajectory = s.trajectory;
   cfg.trajectory_params = s.trajectory_params;
   std::string error;

@@ -42,9 +42,7 @@ FlightOutcome FlyAnalytic(const Scenario& s) {
   if (s.mass) quad->SetMass(*s.mass);
   quad->SetMode(s.actuation);
   FlightLoopConfig cfg;
-  cfg.controller = s.controller;
-  cfg.gains = s.gains.ToParamMap();
-  cfg.gains.erase("controller");
+  cfg.gains = s.gains;
   cfg.trajectory = s.trajectory;
   cfg.trajectory_params = s.trajectory_params;
   cfg.airframe = quad->airframe();

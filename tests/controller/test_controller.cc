@@ -560,7 +560,7 @@ Flight FlyAnalytic(const std::string& trajectory, const ParamMap& traj_params, c
   cfg.airframe.j_r = j_r;
   cfg.trajectory = trajectory;
   cfg.trajectory_params = traj_params;
-  cfg.gains = gains;
+  EXPECT_EQ(cfg.gains.Apply(gains), "");
   std::string error;
   auto loop = FlightLoop::Create(cfg, &error);
   EXPECT_TRUE(loop) << error;
