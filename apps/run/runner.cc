@@ -19,6 +19,7 @@
 #include "apps/run/model_cache.h"
 #include "apps/render/video.h"
 #include "controller/control/flight_loop.h"
+#include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
 #include "controller/sim/metrics.h"
 #include "plugin/mujoco_plant.h"
@@ -127,36 +128,6 @@ void AdviseHugePages(void* p, std::size_t bytes) {
   (void)p;
   (void)bytes;
 #endif
-}
-
-const std::vector<std::string>& Columns() {
-  static const std::vector<std::string> kColumns = {
-      "t", "x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r",
-      "x_des", "y_des", "z_des", "phi_des", "theta_des", "psi_des", "vx_des", "vy_des", "vz_des",
-      "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4",
-      "w1_des", "w2_des", "w3_des", "w4_des", "u1", "u2", "u3", "u4",
-      "dx", "dy", "dz", "delta_x", "delta_y", "delta_z", "delta_phi", "delta_theta", "delta_psi",
-      "valid"};
-  return kColumns;
-}
-
-void AppendRow(const FlightSample& s, const Eigen::Vector3d& wind, std::vector<double>* out) {
-  const FlightLog& l = s.log;
-  const double row[] = {
-      s.t, s.x.p_W.x(), s.x.p_W.y(), s.x.p_W.z(), s.x.euler.x(), s.x.euler.y(), s.x.euler.z(),
-      s.x.v_W.x(), s.x.v_W.y(), s.x.v_W.z(), s.x.w_B.x(), s.x.w_B.y(), s.x.w_B.z(),
-      l.ref.p.x(), l.ref.p.y(), l.ref.p.z(), l.euler_des.x(), l.euler_des.y(), l.euler_des.z(),
-      l.ref.v.x(), l.ref.v.y(), l.ref.v.z(),
-      l.thrust, l.torque.x(), l.torque.y(), l.torque.z(),
-      s.omega[0], s.omega[1], s.omega[2], s.omega[3],
-      l.omega_des[0], l.omega_des[1], l.omega_des[2], l.omega_des[3],
-      l.u[0], l.u[1], l.u[2], l.u[3],
-      wind.x(), wind.y(), wind.z(),
-      l.sliding.x(), l.sliding.y(), l.sliding.z(),
-      l.sliding_att.x(), l.sliding_att.y(), l.sliding_att.z(),
-      l.valid ? 1.0 : 0.0};
-  static_assert(sizeof(row) / sizeof(row[0]) == 48, "row must match Columns()");
-  out->insert(out->end(), std::begin(row), std::end(row));
 }
 
 // YAML (the resolved scenario) as JSON: numbers and booleans typed, the rest strings.
@@ -388,7 +359,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   std::unique_ptr<Disturbance> wind = MakeWind(s);
 
   RunResult r;
-  r.timeseries.columns = Columns();
+  r.timeseries.columns = TimeSeriesColumnNames();
   TakeMujocoWarnings();  // this run's warnings only (they are per thread)
   try {
     MujocoPlant plant(quad.get(), wind.get());
@@ -412,7 +383,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     const long long log_stride =
         std::max<long long>(1, std::llround(1.0 / (s.log_rate * s.dt)));
     if (o.keep_timeseries) {
-      r.timeseries.data.reserve((n_steps / log_stride + 2) * Columns().size());
+      r.timeseries.data.reserve((n_steps / log_stride + 2) * TimeSeriesColumns().size());
       AdviseHugePages(r.timeseries.data.data(), r.timeseries.data.capacity() * sizeof(double));
     }
     const long long progress_every = std::max<long long>(1, n_steps / 100);
@@ -421,7 +392,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
       if (o.keep_timeseries && (k % log_stride == 0 || last)) {
         const Eigen::Vector3d wind_a =
             wind ? wind->Accel_W(sample.t, sample.x.p_W) : Eigen::Vector3d::Zero();
-        AppendRow(sample, wind_a, &r.timeseries.data);
+        AppendColumns({sample, wind_a}, {}, &r.timeseries.data);
       }
       if (o.progress && !last && k % progress_every == 0) {
         Progress p{sample.t, s.duration, recorder ? recorder->frames() : 0,

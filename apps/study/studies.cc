@@ -20,6 +20,7 @@
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "controller/sim/analytic_flight_plant.h"
+#include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/metrics.h"
@@ -38,19 +39,6 @@ Airframe PlantAirframe(const Scenario& s) {
   } catch (const ModelError& e) {
     throw ScenarioError(s.file + ": key 'model': " + e.what());
   }
-}
-
-// Row of the trace from a sample (TraceColumns() order).
-void AppendTraceRow(const FlightSample& s, std::vector<double>* out) {
-  const FlightLog& l = s.log;
-  const double row[] = {s.t,
-                        s.x.p_W.x(), s.x.p_W.y(), s.x.p_W.z(),
-                        s.x.euler.x(), s.x.euler.y(), s.x.euler.z(),
-                        l.ref.p.x(), l.ref.p.y(), l.ref.p.z(),
-                        l.euler_des.x(), l.euler_des.y(), l.euler_des.z(),
-                        l.thrust, l.torque.x(), l.torque.y(), l.torque.z(),
-                        s.omega[0], s.omega[1], s.omega[2], s.omega[3]};
-  out->insert(out->end(), std::begin(row), std::end(row));
 }
 
 // Tracks max |p - p_des| over [t_from, end].
@@ -93,13 +81,15 @@ class StudyObserver : public FlightObserver {
  public:
   StudyObserver(const Scenario& s, const FlyOptions& o, Flight* f)
       : f_(f), final_error_(o.final_error), trace_(o.trace_dt > 0.0),
-        stride_(trace_ ? TraceStride(s, o.trace_dt) : 1) {
+        stride_(trace_ ? TraceStride(s, o.trace_dt) : 1), columns_(ColumnIndices(TraceColumns())) {
     fe_.t_from = s.duration * (1.0 - o.final_window);
     if (trace_) f_->trace.columns = TraceColumns();
   }
   void OnSample(const FlightSample& sample, long long k, bool last) override {
     if (final_error_) fe_.Add(sample.t, sample.x.p_W, sample.log.ref.p);
-    if (trace_ && (k % stride_ == 0 || last)) AppendTraceRow(sample, &f_->trace.data);
+    if (trace_ && (k % stride_ == 0 || last)) {
+      AppendColumns({sample, Eigen::Vector3d::Zero()}, columns_, &f_->trace.data);
+    }
   }
   double final_error() const { return fe_.value; }
 
@@ -107,6 +97,7 @@ class StudyObserver : public FlightObserver {
   Flight* f_;
   bool final_error_, trace_;
   long long stride_;
+  std::vector<int> columns_;  // TraceColumns() in the schema
   FinalErrorTracker fe_;
 };
 

@@ -1,0 +1,96 @@
+#include "controller/sim/columns.h"
+
+#include <stdexcept>
+
+namespace quadsim {
+
+const std::vector<Column>& TimeSeriesColumns() {
+  // Rotor speeds w1..w4: in ideal mode those the plant applies in the step's first stage.
+  // u1..u4: rad^2/s^2 in ideal mode, V in bldc mode. delta_*: the sliding variables (their unit
+  // is the loop's velocity unit).
+  static const std::vector<Column> kColumns = {
+      {"t", "s", [](const LogRow& r) { return r.sample.t; }},
+      {"x", "m", [](const LogRow& r) { return r.sample.x.p_W.x(); }},
+      {"y", "m", [](const LogRow& r) { return r.sample.x.p_W.y(); }},
+      {"z", "m", [](const LogRow& r) { return r.sample.x.p_W.z(); }},
+      {"phi", "rad", [](const LogRow& r) { return r.sample.x.euler.x(); }},
+      {"theta", "rad", [](const LogRow& r) { return r.sample.x.euler.y(); }},
+      {"psi", "rad", [](const LogRow& r) { return r.sample.x.euler.z(); }},
+      {"vx", "m/s", [](const LogRow& r) { return r.sample.x.v_W.x(); }},
+      {"vy", "m/s", [](const LogRow& r) { return r.sample.x.v_W.y(); }},
+      {"vz", "m/s", [](const LogRow& r) { return r.sample.x.v_W.z(); }},
+      {"p", "rad/s", [](const LogRow& r) { return r.sample.x.w_B.x(); }},
+      {"q", "rad/s", [](const LogRow& r) { return r.sample.x.w_B.y(); }},
+      {"r", "rad/s", [](const LogRow& r) { return r.sample.x.w_B.z(); }},
+      {"x_des", "m", [](const LogRow& r) { return r.sample.log.ref.p.x(); }},
+      {"y_des", "m", [](const LogRow& r) { return r.sample.log.ref.p.y(); }},
+      {"z_des", "m", [](const LogRow& r) { return r.sample.log.ref.p.z(); }},
+      {"phi_des", "rad", [](const LogRow& r) { return r.sample.log.euler_des.x(); }},
+      {"theta_des", "rad", [](const LogRow& r) { return r.sample.log.euler_des.y(); }},
+      {"psi_des", "rad", [](const LogRow& r) { return r.sample.log.euler_des.z(); }},
+      {"vx_des", "m/s", [](const LogRow& r) { return r.sample.log.ref.v.x(); }},
+      {"vy_des", "m/s", [](const LogRow& r) { return r.sample.log.ref.v.y(); }},
+      {"vz_des", "m/s", [](const LogRow& r) { return r.sample.log.ref.v.z(); }},
+      {"T", "N", [](const LogRow& r) { return r.sample.log.thrust; }},
+      {"tau_phi", "N m", [](const LogRow& r) { return r.sample.log.torque.x(); }},
+      {"tau_theta", "N m", [](const LogRow& r) { return r.sample.log.torque.y(); }},
+      {"tau_psi", "N m", [](const LogRow& r) { return r.sample.log.torque.z(); }},
+      {"w1", "rad/s", [](const LogRow& r) { return r.sample.omega[0]; }},
+      {"w2", "rad/s", [](const LogRow& r) { return r.sample.omega[1]; }},
+      {"w3", "rad/s", [](const LogRow& r) { return r.sample.omega[2]; }},
+      {"w4", "rad/s", [](const LogRow& r) { return r.sample.omega[3]; }},
+      {"w1_des", "rad/s", [](const LogRow& r) { return r.sample.log.omega_des[0]; }},
+      {"w2_des", "rad/s", [](const LogRow& r) { return r.sample.log.omega_des[1]; }},
+      {"w3_des", "rad/s", [](const LogRow& r) { return r.sample.log.omega_des[2]; }},
+      {"w4_des", "rad/s", [](const LogRow& r) { return r.sample.log.omega_des[3]; }},
+      {"u1", "rad^2/s^2 or V", [](const LogRow& r) { return r.sample.log.u[0]; }},
+      {"u2", "rad^2/s^2 or V", [](const LogRow& r) { return r.sample.log.u[1]; }},
+      {"u3", "rad^2/s^2 or V", [](const LogRow& r) { return r.sample.log.u[2]; }},
+      {"u4", "rad^2/s^2 or V", [](const LogRow& r) { return r.sample.log.u[3]; }},
+      {"dx", "m/s^2", [](const LogRow& r) { return r.disturbance_W.x(); }},
+      {"dy", "m/s^2", [](const LogRow& r) { return r.disturbance_W.y(); }},
+      {"dz", "m/s^2", [](const LogRow& r) { return r.disturbance_W.z(); }},
+      {"delta_x", "m/s", [](const LogRow& r) { return r.sample.log.sliding.x(); }},
+      {"delta_y", "m/s", [](const LogRow& r) { return r.sample.log.sliding.y(); }},
+      {"delta_z", "m/s", [](const LogRow& r) { return r.sample.log.sliding.z(); }},
+      {"delta_phi", "rad/s", [](const LogRow& r) { return r.sample.log.sliding_att.x(); }},
+      {"delta_theta", "rad/s", [](const LogRow& r) { return r.sample.log.sliding_att.y(); }},
+      {"delta_psi", "rad/s", [](const LogRow& r) { return r.sample.log.sliding_att.z(); }},
+      {"valid", "-", [](const LogRow& r) { return r.sample.log.valid ? 1.0 : 0.0; }},
+  };
+  return kColumns;
+}
+
+const std::vector<std::string>& TimeSeriesColumnNames() {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names;
+    for (const Column& c : TimeSeriesColumns()) names.emplace_back(c.name);
+    return names;
+  }();
+  return kNames;
+}
+
+std::vector<int> ColumnIndices(const std::vector<std::string>& names) {
+  const std::vector<std::string>& all = TimeSeriesColumnNames();
+  std::vector<int> out;
+  for (const std::string& n : names) {
+    int found = -1;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all[i] == n) found = static_cast<int>(i);
+    }
+    if (found < 0) throw std::invalid_argument("no time-series column '" + n + "'");
+    out.push_back(found);
+  }
+  return out;
+}
+
+void AppendColumns(const LogRow& row, const std::vector<int>& indices, std::vector<double>* out) {
+  const std::vector<Column>& cols = TimeSeriesColumns();
+  if (indices.empty()) {
+    for (const Column& c : cols) out->push_back(c.get(row));
+  } else {
+    for (int i : indices) out->push_back(cols[i].get(row));
+  }
+}
+
+}  // namespace quadsim
