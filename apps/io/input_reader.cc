@@ -367,8 +367,23 @@ std::vector<std::string> InputReader::Keys() const {
   return keys;
 }
 
+namespace {
+
+Gains ReadGains(InputReader r, ControlLaw fallback);
+
+}  // namespace
+
 Gains LoadGains(const std::string& path, ControlLaw fallback) {
-  InputReader r = InputReader::Load(path, {}, "gains file");
+  return ReadGains(InputReader::Load(path, {}, "gains file"), fallback);
+}
+
+Gains ParseGains(const std::string& text, const std::string& file, ControlLaw fallback) {
+  return ReadGains(InputReader::Parse(text, file, ".", {}), fallback);
+}
+
+namespace {
+
+Gains ReadGains(InputReader r, ControlLaw fallback) {
   const YAML::Node& map = r.node();
   std::map<std::string, std::string> kv;
   for (const std::string& k : r.Keys()) {
@@ -394,6 +409,8 @@ Gains LoadGains(const std::string& path, ControlLaw fallback) {
   }
   r.Fail("(file)", map, g.Apply(kv));
 }
+
+}  // namespace
 
 std::string YamlFlow(const YAML::Node& n) {
   YAML::Emitter out;

@@ -102,6 +102,8 @@ class InputReader {
 // `fallback` when it does not) with the input reader: a regular file of at most 1 MB, plain
 // unique keys, one value per key. Throws InputError "GAINS_FILE:LINE: key 'k': problem".
 Gains LoadGains(const std::string& path, ControlLaw fallback);
+// Same, from the text of a gains file; messages name `file`.
+Gains ParseGains(const std::string& text, const std::string& file, ControlLaw fallback);
 
 // A YAML node as the text of a `--set key=value` value (flow style, one line).
 std::string YamlFlow(const YAML::Node& n);
