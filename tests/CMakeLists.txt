@@ -47,3 +47,7 @@ foreach(mode run consumer)
                    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS install)
 endforeach()
+
+# The layering rules (one mj_step, callbacks only in plugin/, controller/ pure).
+add_test(NAME architecture_layering
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layering.sh ${PROJECT_SOURCE_DIR})
