@@ -160,10 +160,16 @@ std::string WindColumn(const Scenario& s) {
   return s.wind.type;
 }
 
+// The folder the base scenario's relative paths resolve against (as LoadScenario's).
+std::string BaseDir(const SweepSpec& spec) {
+  const fs::path dir = fs::path(spec.base_file).parent_path();
+  return dir.empty() ? std::string(".") : dir.string();
+}
+
 Scenario LoadPoint(const SweepSpec& spec, const std::vector<std::string>& overrides,
                    const std::string& label) {
   try {
-    Scenario s = LoadScenario(spec.base_file, overrides);
+    Scenario s = ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), overrides);
     ValidateScenario(s);
     return s;
   } catch (const ScenarioError& e) {
@@ -217,7 +223,8 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
   }
   Scenario base;
   try {
-    base = LoadScenario(spec.base_file, spec.base_overrides);
+    spec.base_text = ReadInputFile(spec.base_file, "scenario file");
+    base = ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), spec.base_overrides);
   } catch (const ScenarioError& e) {
     r.Fail("base", r.node()["base"], e.what());
   }

@@ -52,6 +52,7 @@ struct EnvelopeSpec {
 struct SweepSpec {
   std::string file;                     // the SWEEP.yaml
   std::string base_file;                // the base scenario
+  std::string base_text;                // its text, read once; every grid point parses it
   std::vector<std::string> base_overrides;  // `set:` of the sweep file
   StudyPlant plant = StudyPlant::kMujoco;
   std::vector<SweepAxis> axes;          // in the order mass, wind, controller, actuation, seed
