@@ -37,10 +37,12 @@ run_asan() {
     { tail -n 40 build-asan/build.log; exit 1; }
   step "ASan+UBSan: built in $(elapsed "$t0"); running ctest"
   # detect_leaks at exit; the child quadsim processes the tests start inherit these settings.
+  # The install tests (label install) are left to the plain suite: their consumer project
+  # links the installed static libraries without the sanitizer runtime.
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1" \
   LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp" \
-    ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 900
+    ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 900 -LE install
   step "ASan+UBSan: passed ($(elapsed "$t0") with the build)"
 }
 

@@ -584,5 +584,62 @@ TEST(GuardGainsFile, QuotesAndCommentsAreStrippedExactly) {
   EXPECT_EQ(kv.size(), 3u);
 }
 
+// ------------------------------------------------------------------------------------------
+// Feasible rotor speeds (allocation.h): clip keeps every Omega_i^2 in [0, Omega_max^2];
+// prioritized keeps T, tau_phi and tau_theta exactly and gives up yaw first (the largest
+// feasible fraction f of tau_psi: some rotor sits on a bound).
+TEST(GuardAllocation, ClipStaysInRangeAndPrioritizedKeepsThrustRollPitch) {
+  const Airframe af = Airframe::Thesis();
+  const double s_max = af.omega_max * af.omega_max;
+  // clip: a thrust beyond the limit and a negative-rotor torque
+  const Eigen::Vector4d c = FeasibleSquares(af, 1.3 * af.ThrustMax(), Eigen::Vector3d(5, -3, 0.2),
+                                            AllocationMode::kClip);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GE(c[i], 0.0) << i;
+    EXPECT_LE(c[i], s_max) << i;
+  }
+  EXPECT_EQ(c, AllocateSquares(af, 1.3 * af.ThrustMax(), Eigen::Vector3d(5, -3, 0.2))
+                   .cwiseMax(0.0).cwiseMin(s_max));
+  // prioritized: hover-ish thrust, roll and pitch torques that fit, a yaw torque that does not
+  const double thrust = 60.0;                      // N, of 188.5
+  const Eigen::Vector3d tau(1.5, -2.0, 0.9);       // N m; yaw limit 2 K_D Omega_max^2 = 1.02
+  const Eigen::Vector4d s = FeasibleSquares(af, thrust, tau, AllocationMode::kPrioritized);
+  const Eigen::Vector4d w = af.Mixer() * s;        // the wrench actually produced
+  // round-off of the 4x4 inverse on squares ~1e6: 1e-9 relative
+  EXPECT_NEAR(w[0], thrust, 1e-9 * thrust);
+  EXPECT_NEAR(w[1], tau.x(), 1e-9 * thrust);
+  EXPECT_NEAR(w[2], tau.y(), 1e-9 * thrust);
+  EXPECT_GT(w[3], 0.0);        // yaw kept in its direction,
+  EXPECT_LT(w[3], tau.z());    // but reduced
+  bool on_bound = false;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GE(s[i], -1e-9 * s_max) << i;
+    EXPECT_LE(s[i], s_max * (1 + 1e-12)) << i;
+    on_bound = on_bound || s[i] < 1e-6 * s_max || s[i] > s_max * (1 - 1e-9);
+  }
+  EXPECT_TRUE(on_bound);  // the largest feasible yaw: a rotor is at 0 or Omega_max
+  EXPECT_LT(AllocateSquares(af, thrust, tau).minCoeff(), 0.0);  // the case needs giving up
+}
+
+// ------------------------------------------------------------------------------------------
+// Ideal actuation in the analytic plant: after a step the rotor speeds are the roots of the
+// step's first-stage command (analytic_plant.h; what the logs show), not of a later stage's.
+TEST(GuardPlant, IdealRotorSpeedsFollowTheFirstStageCommand) {
+  const Airframe af = Airframe::Thesis();
+  AnalyticPlant plant(af);
+  PlantState x;
+  x.body.p_W.z() = 10.0;
+  int stage = 0;
+  plant.StepRK4(0.0, 1e-3,
+                [&](double, const PlantState&) {
+                  ActuatorCommand u;
+                  u.u.setConstant(1.0e5 + 2.0e4 * stage++);  // differs at every stage
+                  return u;
+                },
+                &x);
+  ASSERT_EQ(stage, 4);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(x.omega[i], std::sqrt(1.0e5)) << i;
+}
+
 }  // namespace
 }  // namespace quadsim
