@@ -285,6 +285,23 @@ Scenario ReadScenario(InputReader r) {
     s.log_rate = l.Number("rate", s.log_rate, 0.0, 1e6, /*lo_open=*/true);
     l.Finish();
   }
+  {
+    // The time series is held in memory for the figures and written at the end: refuse up front
+    // what would not fit instead of failing with bad_alloc after the flight.
+    const double rows = std::floor(s.duration * std::min(s.log_rate, 1.0 / s.dt)) + 2.0;
+    if (rows > kMaxLoggedRows) {
+      std::ostringstream os;
+      os << "duration x rate gives " << static_cast<long long>(rows)
+         << " rows of timeseries.csv, more than the limit "
+         << static_cast<long long>(kMaxLoggedRows) << " ("
+         << static_cast<long long>(kMaxLoggedRows * 48 * 8 / (1 << 20))
+         << " MB in memory); lower log.rate or the duration";
+      if (logn.IsDefined() && logn.IsMap() && logn["rate"].IsDefined()) {
+        r.Sub(logn, "log").Fail("rate", logn["rate"], os.str());
+      }
+      r.Fail("duration", root["duration"].IsDefined() ? root["duration"] : root, os.str());
+    }
+  }
   YAML::Node figs = r.Get("figures");
   if (figs.IsDefined()) {
     InputReader f = r.Sub(figs, "figures");

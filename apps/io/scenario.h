@@ -42,6 +42,9 @@ struct InitialSpec {
   std::optional<Eigen::Vector4d> rotor_speeds;              // rad/s; default: hover speed
 };
 
+// At most this many rows of timeseries.csv per run (48 doubles each: 2 GiB in memory).
+constexpr double kMaxLoggedRows = 5.0e6;
+
 struct Scenario {
   std::string file;        // the scenario file as given ("" for scenarios built in code)
   std::string dir;         // its folder, for relative paths ("." when built in code)

@@ -114,6 +114,11 @@ std::vector<Case> Cases() {
        "wind:\n  type: steps\n  steps:\n    - {t: 1, value: [0, 0, 1]}\n    - {t: 0.5, value: [0, 0, 1]}\n",
        {}, "", "", ":5:", "wind.steps[1].t", "increase"},
       {"too_many_steps", "run", "duration: 36000\ndt: 1e-6\n", {}, "", "", ":", "duration", "1e8"},
+      // 1e7 s-steps logged at every step: 1e7 rows (3.8 GB) would be held in memory
+      {"series_too_long_rate", "run", "duration: 10000\nlog: {rate: 1000}\n", {}, "", "", ":2:",
+       "log.rate", "5000000"},
+      {"series_too_long_duration", "run", "duration: 10000\n", {}, "", "", ":1:", "duration",
+       "rows of timeseries.csv"},
       // ---- keys that are not plain strings (heap use-after-free before)
       {"empty_flow_entry", "run", "duration: 1\ntrajectory: {type: circle, , radius: 1}\n", {}, "",
        "", ":2:", "trajectory.~", "plain name"},
