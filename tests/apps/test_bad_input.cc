@@ -25,31 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(QUADSIM_BINARY_DIR) + "/apps/quadsim";
 const std::string kSource = QUADSIM_SOURCE_DIR;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-// Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), killed after 60 s so that a
-// hang fails the test instead of blocking the suite.
-Result Quadsim(const std::string& args, const std::string& cwd = ".") {
-  Result r;
-  const std::string cmd = "cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
-                          " 2>&1 </dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Q(const std::string& s) { return "'" + s + "'"; }
+using testing_util::Q;
+using testing_util::Quadsim;
+using testing_util::Result;
 
 class TempDir : public testing_util::TempDir {
  public:

@@ -24,28 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(QUADSIM_BINARY_DIR) + "/apps/quadsim";
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-// Runs `quadsim ARGS` (arguments already shell-quoted), stdout and stderr captured together.
-Result Quadsim(const std::string& args) {
-  Result r;
-  const std::string cmd = "'" + kBinary + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Q(const std::string& s) { return "'" + s + "'"; }
+using testing_util::kBinary;
+using testing_util::Q;
+using testing_util::Quadsim;
+using testing_util::Result;
 
 // A temp folder per test (tests/apps/test_util.h), named after this binary.
 class TempDir : public testing_util::TempDir {

@@ -2,8 +2,10 @@
 #ifndef QUADSIM_TESTS_TEST_UTIL_H_
 #define QUADSIM_TESTS_TEST_UTIL_H_
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -44,6 +46,34 @@ class TempDir {
   static inline int n_ = 0;
   std::filesystem::path dir_;
 };
+
+// The quadsim program of this build, run as a user would (test_cli, test_bad_input).
+inline const std::string kBinary = std::string(QUADSIM_BINARY_DIR) + "/apps/quadsim";
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), stdout and stderr captured
+// together, no standard input, killed after 60 s so that a hang fails the test instead of
+// blocking the suite.
+inline Result Quadsim(const std::string& args, const std::string& cwd = ".") {
+  Result r;
+  const std::string cmd = "cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
+                          " 2>&1 </dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// Single-quotes a path for the shell.
+inline std::string Q(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace quadsim::testing_util
 
