@@ -394,6 +394,7 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
             wind ? wind->Accel_W(sample.t, sample.x.p_W) : Eigen::Vector3d::Zero();
         AppendColumns({sample, wind_a}, {}, &r.timeseries.data);
       }
+      if (o.observer != nullptr) o.observer->OnSample(sample, k, last);
       if (o.progress && !last && k % progress_every == 0) {
         Progress p{sample.t, s.duration, recorder ? recorder->frames() : 0,
                    recorder ? recorder->total() : 0, wall()};

@@ -17,6 +17,7 @@
 
 #include "apps/io/scenario.h"
 #include "controller/control/flight_loop.h"
+#include "controller/sim/flight.h"
 #include "controller/sim/metrics.h"
 
 namespace quadsim {
@@ -50,6 +51,8 @@ struct RunOptions {
   std::string last_frame_path;
   std::function<void(const Progress&)> progress;  // may be empty; called from the run's thread
   const std::atomic<bool>* cancel = nullptr;       // when set to true the run stops early
+  // Sees every sample of the flight too (may be null; called from the run's thread).
+  FlightObserver* observer = nullptr;
 };
 
 // Per-channel values in the order x, y, z, phi, theta, psi.

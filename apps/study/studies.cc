@@ -131,49 +131,26 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
 }
 
 Flight FlyMujoco(const Scenario& s, const FlyOptions& o) {
-  RunOptions ro;
-  ro.keep_timeseries = o.final_error || o.trace_dt > 0.0;
-  ro.cancel = o.cancel;
-  Scenario every_step = s;  // rows at every step (the trace and final error decimate them)
-  every_step.log_rate = 1.0 / s.dt;
-  every_step.video.enabled = false;
-  RunResult r = RunScenario(every_step, ro);
   Flight f;
   f.duration = s.duration;
+  StudyObserver observer(s, o, &f);  // final error and trace, as on the analytic plant
+  RunOptions ro;
+  ro.keep_timeseries = false;
+  ro.cancel = o.cancel;
+  ro.observer = &observer;
+  Scenario headless = s;
+  headless.video.enabled = false;
+  RunResult r = RunScenario(headless, ro);
   f.status = r.status;
   f.status_time = r.status_time;
   f.error = r.error;
-  if (r.status == FlightStatus::kError) return f;
+  if (r.status == FlightStatus::kError) {
+    f.trace = TimeSeries();
+    return f;
+  }
   f.t_end = r.t_end;
   FillMetrics(r.flight, &f);
-  const TimeSeries& ts = r.timeseries;
-  if (ts.rows() == 0) return f;
-  if (o.final_error) {
-    FinalErrorTracker fe;
-    fe.t_from = s.duration * (1.0 - o.final_window);
-    const int ct = ts.Index("t"), cx = ts.Index("x"), cxd = ts.Index("x_des");
-    for (std::size_t k = 0; k < ts.rows(); ++k) {
-      const Eigen::Vector3d p(ts.At(k, cx), ts.At(k, cx + 1), ts.At(k, cx + 2));
-      const Eigen::Vector3d pd(ts.At(k, cxd), ts.At(k, cxd + 1), ts.At(k, cxd + 2));
-      fe.Add(ts.At(k, ct), p, pd);
-    }
-    f.final_error = f.ok() ? fe.value : NAN;
-  }
-  if (o.trace_dt > 0.0) {
-    const long long stride = TraceStride(s, o.trace_dt);
-    std::vector<int> cols;
-    for (const std::string& name : TraceColumns()) {
-      const int c = ts.Index(name);
-      if (c < 0) throw std::runtime_error("runner time series has no column '" + name + "'");
-      cols.push_back(c);
-    }
-    f.trace.columns = TraceColumns();
-    const std::size_t n = ts.rows();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (static_cast<long long>(k) % stride != 0 && k + 1 != n) continue;
-      for (int c : cols) f.trace.data.push_back(ts.At(k, c));
-    }
-  }
+  f.final_error = f.ok() && o.final_error ? observer.final_error() : NAN;
   return f;
 }
 

@@ -7,8 +7,6 @@
 namespace quadsim {
 namespace {
 
-constexpr double kBelowGround = 0.05;  // m, = MetricsConfig::lift_off_height by default
-
 // The loop at the plant's integrator stages: the first stage fills the sample's log.
 class LoopStages : public StageControl {
  public:
@@ -79,7 +77,8 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
       if (plant->Unstable(&plant_reason)) {
         plant_status = FlightStatus::kDiverged;
         plant_time = t;
-      } else if (sample.x.p_W.z() < -kBelowGround && metrics.status() == FlightStatus::kOk) {
+      } else if (sample.x.p_W.z() < -mc.lift_off_height &&
+                 metrics.status() == FlightStatus::kOk) {
         plant_status = FlightStatus::kCrashed;
         plant_time = t;
         plant_reason = "sank below the ground (Z < -0.05 m) without lifting off";
