@@ -4,6 +4,8 @@
 #       layout, so the shipped scenarios' relative paths (model: ../../models/...) resolve
 #       unchanged, and the binary finds it as ../share/quadsim (apps/io/data_dir.h)
 #   P/lib/libquadsim_{controller,plugin,render,app}.a
+#   P/lib/quadsim/libquadsim_video.so   the video module, loaded by bin/quadsim only for a video
+#       (apps/run/video_module.h)
 #   P/include/quadsim/{controller,plugin,apps}/...   with -I P/include/quadsim the source tree's
 #       includes work: #include "controller/control/flight_loop.h"
 #   P/lib/cmake/quadsim/quadsim-config.cmake   find_package(quadsim) with the targets
@@ -26,6 +28,8 @@ install(TARGETS quadsim ${QUADSIM_LIBRARIES} EXPORT quadsim-targets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+install(TARGETS quadsim_video LIBRARY DESTINATION ${QUADSIM_INSTALL_MODULEDIR})
 
 # Headers, keeping their paths relative to the source tree.
 foreach(folder controller plugin apps)

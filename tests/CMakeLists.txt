@@ -33,6 +33,12 @@ endif()
 quadsim_tests(controller quadsim_controller)
 quadsim_tests(plugin quadsim_plugin)
 quadsim_tests(apps quadsim_app)
+# The renderer's own tests use quadsim_render directly (quadsim_app only loads it as the video
+# module, apps/run/video_module.h).
+target_link_libraries(test_render PRIVATE quadsim_render)
+if(TARGET bench_render)
+  target_link_libraries(bench_render PRIVATE quadsim_render)
+endif()
 
 # The installed package (tests/install/test_install.sh): an install moved away from the build
 # runs shipped scenarios from its own share folder, and a project finds it with find_package.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,10 +15,25 @@
 #include "apps/io/outputs.h"
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
+#include "controller/sim/columns.h"
 #include "controller/sim/metrics.h"
 
 namespace quadsim {
 namespace {
+
+// The rows of a run to the CSV stream and, with figures, to the figures' trace.
+class RunRows : public RowSink {
+ public:
+  RunRows(CsvStream* csv, FigureTrace* trace) : csv_(csv), trace_(trace) {}
+  void Row(const double* values, std::size_t n) override {
+    csv_->Row(values, n);
+    if (trace_ != nullptr) trace_->Row(values, n);
+  }
+
+ private:
+  CsvStream* csv_;
+  FigureTrace* trace_;
+};
 
 namespace fs = std::filesystem;
 
@@ -107,7 +123,7 @@ int RunCommand(const RunCliOptions& o) {
   }
   // The run writes into the staging folder; Commit() puts the files in place (apps/cli/out_dir.h).
   const std::string dir = out->stage();
-  auto cleanup = [&] { out.reset(); };
+  std::function<void()> cleanup = [&] { out.reset(); };
 
   const bool show = !o.quiet && isatty(STDERR_FILENO);
   const bool video = !o.no_video && s.video.enabled;
@@ -121,6 +137,26 @@ int RunCommand(const RunCliOptions& o) {
                  ToString(s.actuation), s.duration);
     ro.progress = PrintProgress;
   }
+  // timeseries.csv is written as the flight runs (under a temporary name until Commit), and the
+  // figures are drawn from a bounded trace: no whole series is held, whatever the duration.
+  const std::string csv_path = (fs::path(dir) / "timeseries.csv").string();
+  std::unique_ptr<CsvStream> csv;
+  try {
+    csv = std::make_unique<CsvStream>(csv_path, TimeSeriesColumnNames());
+  } catch (const OutputError& e) {
+    cleanup();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  std::unique_ptr<FigureTrace> trace;
+  if (s.figures) trace = std::make_unique<FigureTrace>(TimeSeriesColumnNames());
+  RunRows rows(csv.get(), trace.get());
+  ro.keep_timeseries = false;
+  ro.rows = &rows;
+  cleanup = [&] {
+    csv.reset();  // removes its temporary file
+    out.reset();
+  };
   RunResult r;
   try {
     r = RunScenario(s, ro);
@@ -144,9 +180,8 @@ int RunCommand(const RunCliOptions& o) {
       files.push_back(ro.video_path);
       files.push_back(ro.last_frame_path);
     }
-    const std::string csv = (fs::path(dir) / "timeseries.csv").string();
-    WriteTimeSeriesCsv(csv, r.timeseries);
-    files.push_back(csv);
+    csv->Commit();
+    files.push_back(csv_path);
     const std::string json = (fs::path(dir) / "metrics.json").string();
     WriteJson(json, r.metrics);
     files.push_back(json);
@@ -157,7 +192,7 @@ int RunCommand(const RunCliOptions& o) {
         std::snprintf(buf, sizeof buf, "%s at t = %.3f s", ToString(r.status), r.status_time);
         note = buf;
       }
-      for (const auto& f : WriteFigures(dir, r.timeseries, s, note)) files.push_back(f);
+      for (const auto& f : WriteFigures(dir, *trace, s, note)) files.push_back(f);
     }
     out->Commit();
     for (auto& f : files) f = out->Final(f);

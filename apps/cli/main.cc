@@ -2,10 +2,6 @@
 #include <cstdio>
 #include <exception>
 
-extern "C" {
-#include <libavutil/log.h>
-}
-
 #include "apps/cli/cli.h"
 #include "apps/io/scenario.h"
 
@@ -22,8 +18,6 @@ constexpr quadsim::AddCommandFn kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // libavcodec/libx264 log every encoder's settings to stderr; only errors matter to a user.
-  av_log_set_level(AV_LOG_ERROR);
   CLI::App app{"quadsim: MuJoCo quadrotor simulator with backstepping sliding-mode control"};
   app.require_subcommand(1);
   int exit_code = quadsim::kExitOk;

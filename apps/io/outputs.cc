@@ -1,9 +1,13 @@
 #include "apps/io/outputs.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+extern char** environ;
 
 namespace quadsim {
 namespace {
@@ -24,6 +30,8 @@ std::string TempName(const std::string& path) {
                              "." + std::to_string(counter++)))
       .string();
 }
+
+constexpr std::size_t kBuffer = std::size_t{1} << 20;  // bytes of CSV text held before a write
 
 // Appends the shortest text that round-trips v.
 void AppendNumber(std::string* out, double v) {
@@ -119,60 +127,149 @@ bool PrepareOutputDir(const std::string& dir) {
   return true;
 }
 
+CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns)
+    : path_(std::move(path)), tmp_(TempName(path_)) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw OutputError(path_ + ": cannot create the file");
+  buf_.reserve(kBuffer);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (c != 0) buf_.push_back(',');
+    buf_ += columns[c];
+  }
+  buf_ += '\n';
+}
+
+CsvStream::~CsvStream() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_) std::remove(tmp_.c_str());
+}
+
+void CsvStream::Row(const double* values, std::size_t n) {
+  for (std::size_t c = 0; c < n; ++c) {
+    if (c) buf_ += ',';
+    AppendNumber(&buf_, values[c]);
+  }
+  buf_ += '\n';
+  ++rows_;
+  if (buf_.size() > kBuffer - 4096) Flush();
+}
+
+void CsvStream::Flush() {
+  const char* p = buf_.data();
+  std::size_t left = buf_.size();
+  while (left > 0 && !failed_) {
+    const ssize_t w = ::write(fd_, p, left);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      failed_ = true;  // reported by Commit; the rows that follow are dropped
+      break;
+    }
+    p += w;
+    left -= static_cast<std::size_t>(w);
+  }
+  buf_.clear();
+}
+
+void CsvStream::Commit() {
+  Flush();
+  const bool closed = ::close(fd_) == 0;
+  fd_ = -1;
+  if (failed_ || !closed) {
+    std::remove(tmp_.c_str());
+    throw OutputError(path_ + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp_, path_, ec);
+  if (ec) {
+    std::remove(tmp_.c_str());
+    throw OutputError(path_ + ": cannot rename the temporary file: " + ec.message());
+  }
+  committed_ = true;
+}
+
 void WriteTimeSeriesCsv(const std::string& path, const TimeSeries& ts) {
-  WriteFileAtomic(path, [&](std::ostream& out) {
-    std::string line;
-    for (std::size_t c = 0; c < ts.columns.size(); ++c) {
-      line += (c ? "," : "") + ts.columns[c];
-    }
-    line += '\n';
-    out << line;
-    const std::size_t n = ts.columns.size();
-    std::string buf;
-    buf.reserve(1 << 20);
-    for (std::size_t r = 0; r < ts.rows(); ++r) {
-      for (std::size_t c = 0; c < n; ++c) {
-        if (c) buf += ',';
-        AppendNumber(&buf, ts.data[r * n + c]);
-      }
-      buf += '\n';
-      if (buf.size() > (1 << 20) - 4096) {
-        out << buf;
-        buf.clear();
-      }
-    }
-    out << buf;
-  });
+  CsvStream csv(path, ts.columns);
+  const std::size_t n = ts.columns.size();
+  for (std::size_t r = 0; r < ts.rows(); ++r) csv.Row(&ts.data[r * n], n);
+  csv.Commit();
 }
 
 void WriteJson(const std::string& path, const nlohmann::json& j) {
   WriteFileAtomic(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
-std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& ts,
-                                      const Scenario& s, const std::string& note) {
-  std::vector<std::string> written;
-  if (ts.rows() < 2) return written;
-  // The columns the figures use, in the data file's order.
-  const std::vector<std::string> cols = {
+FigureTrace::FigureTrace(const std::vector<std::string>& columns) {
+  for (const std::string& name : Columns()) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    src_.push_back(it == columns.end() ? -1 : static_cast<int>(it - columns.begin()));
+  }
+  min_.assign(src_.size(), NAN);
+  max_.assign(src_.size(), NAN);
+  last_.assign(src_.size(), NAN);
+  kept_.reserve((kMaxRows + 1) * src_.size());
+}
+
+const std::vector<std::string>& FigureTrace::Columns() {
+  static const std::vector<std::string> kColumns = {
       "t", "x", "y", "z", "phi", "theta", "psi", "x_des", "y_des", "z_des", "phi_des",
       "theta_des", "psi_des", "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4",
       "w1_des", "w2_des", "w3_des", "w4_des", "dx", "dy", "dz"};
-  std::vector<int> src;
-  for (const auto& c : cols) src.push_back(ts.Index(c));
-  // At most ~20000 rows: a 1200 px wide panel shows no more, and chattering up to that rate
-  // stays visible (a coarser stride would alias it away).
-  const std::size_t stride = std::max<std::size_t>(1, (ts.rows() + 19999) / 20000);
+  return kColumns;
+}
+
+void FigureTrace::Row(const double* values, std::size_t n) {
+  const std::size_t m = src_.size();
+  for (std::size_t c = 0; c < m; ++c) {
+    const int k = src_[c];
+    const double v = k >= 0 && static_cast<std::size_t>(k) < n ? values[k] : NAN;
+    last_[c] = v;
+    if (std::isfinite(v)) {
+      if (!(v >= min_[c])) min_[c] = v;  // also when min_ is still NaN
+      if (!(v <= max_[c])) max_[c] = v;
+    }
+  }
+  if (seen_++ % static_cast<long long>(stride_) != 0) return;
+  kept_.insert(kept_.end(), last_.begin(), last_.end());
+  if (kept_.size() / m > kMaxRows) {
+    // Keep rows 0, 2s, 4s, ...: the even-numbered kept rows.
+    std::size_t out = 0;
+    for (std::size_t r = 0; r * m < kept_.size(); r += 2, ++out) {
+      std::copy_n(kept_.begin() + r * m, m, kept_.begin() + out * m);
+    }
+    kept_.resize(out * m);
+    stride_ *= 2;
+  }
+}
+
+std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& ts,
+                                      const Scenario& s, const std::string& note) {
+  FigureTrace trace(ts.columns);
+  const std::size_t n = ts.columns.size();
+  for (std::size_t r = 0; r < ts.rows(); ++r) trace.Row(&ts.data[r * n], n);
+  return WriteFigures(dir, trace, s, note);
+}
+
+std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace& trace,
+                                      const Scenario& s, const std::string& note) {
+  std::vector<std::string> written;
+  if (trace.rows_seen() < 2) return written;
+  const std::vector<std::string>& cols = FigureTrace::Columns();
+  const std::size_t m = cols.size();
+  // The plotted rows: the kept ones, and the last one when the stride skipped it.
+  std::vector<double> rows = trace.kept();
+  if ((trace.rows_seen() - 1) % static_cast<long long>(trace.stride()) != 0) {
+    rows.insert(rows.end(), trace.last().begin(), trace.last().end());
+  }
+  const std::size_t n_rows = rows.size() / m;
   const std::string data = TempName((fs::path(dir) / "figures.dat").string());
   {
     std::ofstream out(data);
     if (!out) throw OutputError(data + ": cannot create the figure data");
     std::string buf;
-    const std::size_t n = ts.columns.size();
-    for (std::size_t r = 0; r < ts.rows(); r += stride) {
-      for (std::size_t c = 0; c < src.size(); ++c) {
+    for (std::size_t r = 0; r < n_rows; ++r) {
+      for (std::size_t c = 0; c < m; ++c) {
         if (c) buf += ' ';
-        const double v = src[c] >= 0 ? ts.data[r * n + src[c]] : NAN;
+        const double v = rows[r * m + c];
         if (std::isfinite(v)) {
           AppendNumber(&buf, v);
         } else {
@@ -184,6 +281,9 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
     out << buf;
     if (!out) throw OutputError(data + ": cannot write the figure data");
   }
+  auto index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
   auto col = [&](const std::string& name) {
     for (std::size_t i = 0; i < cols.size(); ++i) {
       if (cols[i] == name) return std::to_string(i + 1);  // gnuplot columns are 1-based
@@ -197,20 +297,24 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
     double lo = 0, hi = 0, min = 0, max = 0;
   };
   auto robust = [&](const std::vector<std::string>& names) {
+    // Quantiles of the plotted rows (all rows up to FigureTrace::kMaxRows), extremes of all rows.
     std::vector<double> v;
+    double lo = INFINITY, hi = -INFINITY;
     for (const auto& name : names) {
-      const int c = ts.Index(name);
-      if (c < 0) continue;
-      for (std::size_t r = 0; r < ts.rows(); ++r) {
-        const double x = ts.At(r, c);
+      const std::size_t c = index(name);
+      if (c >= m) continue;
+      for (std::size_t r = 0; r < n_rows; ++r) {
+        const double x = rows[r * m + c];
         if (std::isfinite(x)) v.push_back(x);
       }
+      if (std::isfinite(trace.min(c))) lo = std::min(lo, trace.min(c));
+      if (std::isfinite(trace.max(c))) hi = std::max(hi, trace.max(c));
     }
     Range out;
     if (v.size() < 10) return out;
     std::sort(v.begin(), v.end());
-    out.min = v.front();
-    out.max = v.back();
+    out.min = lo;
+    out.max = hi;
     const double q0 = v[v.size() / 200], q1 = v[v.size() - 1 - v.size() / 200];
     const double span = std::max(q1 - q0, 1e-3 * std::max(std::abs(q0), std::abs(q1)) + 1e-9);
     out.lo = std::max(q0 - 0.35 * span, out.min);  // no empty band beyond the data
@@ -225,21 +329,25 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
                            (s.mass ? ", m = " + FormatShort(*s.mass) + " kg" : "");
   if (!note.empty()) title_base += "; " + EscapeEnhanced(note);
 
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,900 enhanced font 'Sans,12'\n"
+  // One gnuplot script per figure, each the preamble and its own commands, run all at once.
+  std::vector<std::string> scripts;
+  std::ostringstream pre;
+  pre << "set terminal pngcairo size 1200,900 enhanced font 'Sans,12'\n"
      << "set datafile missing 'NaN'\n"
      << "set grid lc rgb '#c8c8c8' lw 1\n"
      << "set key outside right top vertical box opaque spacing 1.5 width 1\n"
      << "set lmargin 12\nset rmargin 21\n"
      << "set offsets 0, 0, graph 0.08, graph 0.08\n"
-     << "set xrange [0:" << FormatShort(ts.At(ts.rows() - 1, ts.Index("t"))) << "]\n";
+     << "set xrange [0:" << FormatShort(trace.last()[index("t")]) << "]\n";
+  const std::string preamble = pre.str();
   std::vector<std::pair<std::string, std::string>> renames;  // tmp -> final
   auto multi = [&](const std::string& file, const std::string& title,
                    const std::vector<Panel>& panels, bool robust_range) {
     const std::string final_path = (fs::path(dir) / file).string();
     const std::string tmp = TempName(final_path);
     renames.emplace_back(tmp, final_path);
-    gp << "set output " << Quote(tmp) << "\n"
+    std::ostringstream gp;
+    gp << preamble << "set output " << Quote(tmp) << "\n"
        << "set multiplot layout " << panels.size() << ",1 title " << Quote(title)
        << " font 'Sans,14'\n";
     for (std::size_t i = 0; i < panels.size(); ++i) {
@@ -265,7 +373,8 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
       }
       gp << "\n";
     }
-    gp << "unset multiplot\nunset output\nunset label\nset yrange [*:*]\n";
+    gp << "unset multiplot\nunset output\n";
+    scripts.push_back(gp.str());
   };
 
   multi("position.png", "Position and reference (" + title_base + ")",
@@ -311,9 +420,12 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
     const std::string final_path = (fs::path(dir) / "path3d.png").string();
     const std::string tmp = TempName(final_path);
     renames.emplace_back(tmp, final_path);
-    const std::size_t last = ts.rows() - 1;
-    auto at = [&](const char* name, std::size_t row) { return FormatShort(ts.At(row, ts.Index(name))); };
-    gp << "set terminal pngcairo size 1000,900 enhanced font 'Sans,12'\n"
+    auto at = [&](const char* name, bool last) {
+      return FormatShort(last ? trace.last()[index(name)] : rows[index(name)]);
+    };
+    const bool first = false, last = true;
+    std::ostringstream gp;
+    gp << preamble << "set terminal pngcairo size 1000,900 enhanced font 'Sans,12'\n"
        << "set output " << Quote(tmp) << "\n"
        << "set title " << Quote("3D path and reference (" + title_base + ")") << " font 'Sans,14'\n"
        << "set key inside top left box opaque spacing 1.5\n"
@@ -328,22 +440,49 @@ std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& 
        << "'-' using 1:2:3 with points pt 7 ps 1.8 lc rgb '#1a9850' title 'start', "
        << "'-' using 1:2:3 with points pt 9 ps 2.2 lc rgb '#1b63c6' title 'reference at end', "
        << "'-' using 1:2:3 with points pt 7 ps 1.4 lc rgb '#d95f02' title 'end'\n"
-       << at("x", 0) << " " << at("y", 0) << " " << at("z", 0) << "\ne\n"
+       << at("x", first) << " " << at("y", first) << " " << at("z", first) << "\ne\n"
        << at("x_des", last) << " " << at("y_des", last) << " " << at("z_des", last) << "\ne\n"
        << at("x", last) << " " << at("y", last) << " " << at("z", last) << "\ne\n"
        << "unset output\n";
+    scripts.push_back(gp.str());
   }
-  const std::string script = TempName((fs::path(dir) / "figures.gp").string());
-  {
-    std::ofstream out(script);
-    out << gp.str();
-    if (!out) throw OutputError(script + ": cannot write the gnuplot script");
+  std::vector<std::string> script_paths;
+  bool ok = true;
+  for (const std::string& text : scripts) {
+    script_paths.push_back(TempName((fs::path(dir) / "figure.gp").string()));
+    std::ofstream out(script_paths.back());
+    out << text;
+    if (!out) ok = false;
   }
-  const std::string cmd = "gnuplot " + Quote(script) + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::remove(script.c_str());
+  std::vector<pid_t> pids;
+  if (ok) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    for (const std::string& path : script_paths) {
+      char arg0[] = "gnuplot";
+      std::string arg1 = path;
+      char* argv[] = {arg0, arg1.data(), nullptr};
+      pid_t pid = 0;
+      if (posix_spawnp(&pid, "gnuplot", &fa, nullptr, argv, environ) != 0) {
+        ok = false;
+        break;
+      }
+      pids.push_back(pid);
+    }
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  for (pid_t pid : pids) {
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ok = false;
+  }
+  for (const std::string& path : script_paths) std::remove(path.c_str());
   std::remove(data.c_str());
-  if (rc != 0) {
+  if (!ok) {
     for (const auto& [tmp, final_path] : renames) std::remove(tmp.c_str());
     throw OutputError(dir + ": gnuplot failed (is gnuplot-nox installed?)");
   }

@@ -28,14 +28,77 @@ void WriteFileAtomic(const std::string& path, const std::function<void(std::ostr
 // folder. Returns true when the folder was created by this call.
 bool PrepareOutputDir(const std::string& dir);
 
-// timeseries.csv: a header row of column names, then one row per sample (SI, radians).
+// timeseries.csv written as the flight runs: a header row of column names, then one row per
+// Row() (the shortest text that reads back to the same double, SI, radians). The rows go through
+// a 1 MiB buffer into a temporary file beside `path` (the same name scheme as WriteFileAtomic);
+// Commit() flushes it and renames it to `path`. Destroyed without a Commit (a failed, cancelled
+// or bad run) it removes the temporary file: `path` is never seen half-written, and an existing
+// `path` stays whole until the new file is complete. Memory: the buffer, whatever the duration.
+class CsvStream : public RowSink {
+ public:
+  // Creates the temporary file and writes the header. Throws OutputError naming `path`.
+  CsvStream(std::string path, const std::vector<std::string>& columns);
+  ~CsvStream() override;
+  CsvStream(const CsvStream&) = delete;
+  CsvStream& operator=(const CsvStream&) = delete;
+
+  void Row(const double* values, std::size_t n) override;
+  // Throws OutputError ("write failed (disk full?)", or the rename's error); the temporary file
+  // is then removed.
+  void Commit();
+  long long rows() const { return rows_; }
+
+ private:
+  void Flush();
+  std::string path_, tmp_, buf_;
+  int fd_ = -1;
+  bool failed_ = false, committed_ = false;
+  long long rows_ = 0;
+};
+
+// timeseries.csv of a whole series in memory (the bytes CsvStream writes for the same rows).
 void WriteTimeSeriesCsv(const std::string& path, const TimeSeries& ts);
 // metrics.json, pretty-printed.
 void WriteJson(const std::string& path, const nlohmann::json& j);
 
+// What the figures need of a run, kept as the flight runs in bounded memory: the figure columns
+// (t, position, attitude and their references, T and torques, rotor speeds and commands, the
+// disturbance) of every row while there are at most kMaxRows, then of every 2nd, 4th, ... row
+// (the stride doubles, dropping every other kept row, whenever kMaxRows would be exceeded: a
+// 1200 px wide panel shows no more, and chattering up to that rate stays visible), the last row
+// exactly, and each column's exact finite minimum and maximum over every row.
+class FigureTrace : public RowSink {
+ public:
+  static constexpr std::size_t kMaxRows = 20000;
+  // `columns`: the names of the values of every Row() (TimeSeriesColumnNames() for a run).
+  explicit FigureTrace(const std::vector<std::string>& columns);
+  void Row(const double* values, std::size_t n) override;
+
+  // The figure columns, in plotting order (gnuplot column i + 1).
+  static const std::vector<std::string>& Columns();
+  long long rows_seen() const { return seen_; }
+  std::size_t stride() const { return stride_; }
+  // Kept rows (row-major, Columns().size() values each; NaN for a column the rows lack).
+  const std::vector<double>& kept() const { return kept_; }
+  const std::vector<double>& last() const { return last_; }
+  // Finite extremes over every row (NaN when a column never had a finite value).
+  double min(std::size_t c) const { return min_[c]; }
+  double max(std::size_t c) const { return max_[c]; }
+
+ private:
+  std::vector<int> src_;  // per figure column, its index in the rows (-1: absent)
+  std::vector<double> kept_, last_, min_, max_;
+  std::size_t stride_ = 1;
+  long long seen_ = 0;
+};
+
 // The PNG figures of a run in `dir` (position, attitude, controls, rotors, path3d, and wind when
-// the scenario has wind). `note` (e.g. "diverged at t = 0.084 s") is added to every title.
-// Returns the paths written. Throws OutputError when gnuplot fails.
+// the scenario has wind), drawn by one gnuplot process per figure, all at once. `note` (e.g.
+// "diverged at t = 0.084 s") is added to every title. Returns the paths written. Throws
+// OutputError when gnuplot fails (no figure is then left).
+std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace& trace,
+                                      const Scenario& scenario, const std::string& note = "");
+// The same from a whole series in memory.
 std::vector<std::string> WriteFigures(const std::string& dir, const TimeSeries& ts,
                                       const Scenario& scenario, const std::string& note = "");
 

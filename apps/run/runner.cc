@@ -15,9 +15,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "apps/render/renderer.h"
 #include "apps/run/model_cache.h"
-#include "apps/render/video.h"
+#include "apps/run/video_module.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
@@ -229,33 +228,31 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   return j;
 }
 
-// Video recording: one Renderer and VideoWriter, a frame every 1/fps of simulated time.
+// Video recording: a session of the video module (loaded on first use), a frame every 1/fps of
+// simulated time.
 class Recorder {
  public:
   Recorder(const Scenario& s, const QuadModel& quad, const FlightLoop& loop,
            const Disturbance* wind, const RunOptions& o)
-      : s_(s), path_(o.video_path), last_frame_path_(o.last_frame_path), wind_(wind) {
+      : s_(s), wind_(wind) {
     total_ = static_cast<int>(std::floor(s.duration * s.video.fps + 1e-9));
-    renderer_ = std::make_unique<Renderer>(quad.model(), s.video.width, s.video.height);
-    CameraSpec cam;
-    cam.name = s.video.camera;
-    renderer_->SetCamera(cam);
-    std::vector<Eigen::Vector3d> desired;
+    VideoSessionConfig c;
+    c.width = s.video.width;
+    c.height = s.video.height;
+    c.camera = s.video.camera;
+    c.fps = s.video.fps;
+    c.crf = s.video.crf;
+    c.video_path = o.video_path;
+    c.last_frame_path = o.last_frame_path;
     const int n = 600;
-    for (int i = 0; i <= n; ++i) desired.push_back(loop.trajectory().At(s.duration * i / n).p);
-    desired_ = desired;
-    VideoOptions vo;
-    vo.fps = s.video.fps;
-    vo.crf = s.video.crf;
-    writer_ = std::make_unique<VideoWriter>(path_, s.video.width, s.video.height, vo);
+    for (int i = 0; i <= n; ++i) c.desired_W.push_back(loop.trajectory().At(s.duration * i / n).p);
+    session_ = OpenVideoSession(quad.model(), c);
   }
 
   // Renders a frame when simulated time t has reached the next frame time.
   void MaybeFrame(double t, mjData* d, const FlightSample& sample) {
     if (frames_ >= total_) return;
     if (t + 1e-9 < static_cast<double>(frames_) / s_.video.fps) return;
-    flown_.push_back(sample.x.p_W);
-    renderer_->SetPaths(desired_, flown_);
     std::vector<std::string> left, right;
     char buf[160];
     std::snprintf(buf, sizeof buf, "time\t%.2f s", t);
@@ -276,20 +273,13 @@ class Recorder {
       std::snprintf(buf, sizeof buf, "w%d\t%.0f rad/s", i + 1, sample.omega[i]);
       right.push_back(buf);
     }
-    writer_->WriteFrame(renderer_->Render(d, left, right));
+    session_->Frame(d, sample.x.p_W, left, right);
     ++frames_;
   }
 
   // Closes the file and writes the last frame. A flight that stopped early (diverged, crashed)
   // gives a shorter video: it ends where the flight ended.
-  void Finish() {
-    std::string error;
-    if (!writer_->Close(&error)) throw std::runtime_error("video: " + error);
-    if (!last_frame_path_.empty() && frames_ > 0 &&
-        !renderer_->WritePng(last_frame_path_, &error)) {
-      throw std::runtime_error("last frame: " + error);
-    }
-  }
+  void Finish() { session_->Finish(); }
 
   void set_mass(double m) { mass_ = m; }
   int frames() const { return frames_; }
@@ -297,11 +287,8 @@ class Recorder {
 
  private:
   const Scenario& s_;
-  std::string path_, last_frame_path_;
   const Disturbance* wind_;
-  std::unique_ptr<Renderer> renderer_;
-  std::unique_ptr<VideoWriter> writer_;
-  std::vector<Eigen::Vector3d> desired_, flown_;
+  std::unique_ptr<VideoSession> session_;
   int frames_ = 0, total_ = 0;
   double mass_ = 0.0;
 };
@@ -386,13 +373,25 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
       r.timeseries.data.reserve((n_steps / log_stride + 2) * TimeSeriesColumns().size());
       AdviseHugePages(r.timeseries.data.data(), r.timeseries.data.capacity() * sizeof(double));
     }
+    const bool log = o.keep_timeseries || o.rows != nullptr;
+    std::vector<double> row;  // one row for the sink (reused: no allocation per row)
+    row.reserve(TimeSeriesColumns().size());
     const long long progress_every = std::max<long long>(1, n_steps / 100);
     auto observer = RunObserver([&](const FlightSample& sample, long long k, bool last) {
       if (recorder && sample.x.AllFinite()) recorder->MaybeFrame(sample.t, plant.data(), sample);
-      if (o.keep_timeseries && (k % log_stride == 0 || last)) {
+      if (log && (k % log_stride == 0 || last)) {
         const Eigen::Vector3d wind_a =
             wind ? wind->Accel_W(sample.t, sample.x.p_W) : Eigen::Vector3d::Zero();
-        AppendColumns({sample, wind_a}, {}, &r.timeseries.data);
+        if (o.rows != nullptr) {
+          row.clear();
+          AppendColumns({sample, wind_a}, {}, &row);
+          o.rows->Row(row.data(), row.size());
+          if (o.keep_timeseries) {
+            r.timeseries.data.insert(r.timeseries.data.end(), row.begin(), row.end());
+          }
+        } else {
+          AppendColumns({sample, wind_a}, {}, &r.timeseries.data);
+        }
       }
       if (o.observer != nullptr) o.observer->OnSample(sample, k, last);
       if (o.progress && !last && k % progress_every == 0) {

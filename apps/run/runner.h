@@ -43,8 +43,21 @@ struct Progress {
   double wall = 0.0;      // s since the start of the run
 };
 
+// Receives the logged rows of a run as the flight produces them (TimeSeriesColumnNames() order,
+// log.rate rows plus the last one), so that no whole series has to be held: quadsim run streams
+// them to timeseries.csv and keeps a decimated trace for the figures (apps/io/outputs.h).
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void Row(const double* values, std::size_t n) = 0;
+};
+
 struct RunOptions {
-  bool keep_timeseries = true;  // false: do not store rows (studies that need only metrics)
+  // true: RunResult::timeseries holds every logged row (tests, small tools; its memory grows with
+  // the duration). quadsim run and the studies leave it false and use `rows` or `observer`.
+  bool keep_timeseries = true;
+  // Every logged row goes here too as the flight runs (may be null; called from the run's thread).
+  RowSink* rows = nullptr;
   // Video: when non-empty (and the scenario's video.enabled), an MP4 is written here
   // (via a temporary file and rename) and the last frame as PNG to last_frame_path.
   std::string video_path;

@@ -6,8 +6,8 @@
 #       cmake --install into a temporary prefix, then move the prefix elsewhere (so no path of
 #       the build or of the install step can be used), unset QUADSIM_DATA_DIR and run the
 #       installed quadsim from there on shipped scenarios of its own share folder: it must exit 0
-#       and write metrics.json whose model path lies in the moved prefix. The binary must not
-#       contain the source tree's data paths.
+#       and write metrics.json whose model path lies in the moved prefix; a run with video loads
+#       the installed video module. The binary must not contain the source tree's data paths.
 #   test_install.sh consumer CMAKE BUILD_DIR SOURCE_DIR
 #       cmake --install into a temporary prefix, then configure and build tests/install/consumer
 #       (find_package(quadsim), links quadsim::controller) against it and run it.
@@ -28,7 +28,8 @@ run)
   for f in share/quadsim/models/quadrotor.xml share/quadsim/apps/scenarios/setpoint.yaml \
            share/quadsim/apps/gains/thesis.yaml share/quadsim/apps/studies/mass.yaml \
            lib/cmake/quadsim/quadsim-config.cmake include/quadsim/controller/control/flight_loop.h \
-           include/quadsim/plugin/quad_model.h include/quadsim/apps/io/scenario.h; do
+           include/quadsim/plugin/quad_model.h include/quadsim/apps/io/scenario.h \
+           lib/quadsim/libquadsim_video.so; do
     [[ -e $p/$f ]] || fail "$f not installed"
   done
   for d in "$src/models" "$src/apps/scenarios" "$src/apps/gains"; do
@@ -49,6 +50,10 @@ model = os.path.realpath(j["scenario"]["model"])
 sys.exit(0 if j["status"] == "ok" and model.startswith(os.path.realpath(sys.argv[2])) else 1)
 PY
   done
+  # A video: the moved binary finds its module in ../lib/quadsim.
+  "$q" run "$share/apps/scenarios/setpoint.yaml" --out "$tmp/out/video" --quiet \
+      --set duration=0.2 --set figures.enabled=false || fail "video run: exit $?"
+  [[ -s $tmp/out/video/video.mp4 ]] || fail "video run: no video.mp4"
   # compare starts from the installed scenario folder and gains files.
   "$q" compare --out "$tmp/out/compare" --duration 0.2 --zoom 0.1,0.15 --no-hold --threads 1 --quiet >/dev/null \
       || fail "compare: exit $?"
