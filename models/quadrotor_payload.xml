@@ -27,9 +27,10 @@
   <asset>
     <material name="quadsim_frame" rgba="0.15 0.15 0.17 1" specular="0.4" shininess="0.5"/>
     <material name="quadsim_arm" rgba="0.30 0.30 0.33 1" specular="0.3"/>
-    <!-- rotors 1 and 3 (yaw reaction +K_D Omega^2): orange; rotors 2 and 4: cyan -->
-    <material name="quadsim_rotor_ccw" rgba="1.0 0.55 0.1 0.55"/>
-    <material name="quadsim_rotor_cw" rgba="0.1 0.75 1.0 0.55"/>
+    <!-- rotors 1 and 3 (yaw reaction +K_D Omega^2, spinning clockwise seen from above): orange;
+         rotors 2 and 4 (counter-clockwise): cyan -->
+    <material name="quadsim_rotor_cw" rgba="1.0 0.55 0.1 0.55"/>
+    <material name="quadsim_rotor_ccw" rgba="0.1 0.75 1.0 0.55"/>
     <material name="quadsim_front" rgba="0.9 0.1 0.1 1" emission="0.5"/>
     <material name="quadsim_payload" rgba="0.75 0.6 0.3 1"/>
   </asset>
@@ -54,19 +55,19 @@
       <geom name="arm4" type="capsule" fromto="0 0 0 0 0.5 0" size="0.012"
             material="quadsim_arm" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor1_disc" type="cylinder" pos="0.5 0 0.025" size="0.12 0.004"
-            material="quadsim_rotor_ccw" contype="0" conaffinity="0" group="1" mass="0"/>
+            material="quadsim_rotor_cw" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor1_hub" type="cylinder" pos="0.5 0 0.01" size="0.02 0.015"
             material="quadsim_arm" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor2_disc" type="cylinder" pos="0 -0.5 0.025" size="0.12 0.004"
-            material="quadsim_rotor_cw" contype="0" conaffinity="0" group="1" mass="0"/>
+            material="quadsim_rotor_ccw" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor2_hub" type="cylinder" pos="0 -0.5 0.01" size="0.02 0.015"
             material="quadsim_arm" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor3_disc" type="cylinder" pos="-0.5 0 0.025" size="0.12 0.004"
-            material="quadsim_rotor_ccw" contype="0" conaffinity="0" group="1" mass="0"/>
+            material="quadsim_rotor_cw" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor3_hub" type="cylinder" pos="-0.5 0 0.01" size="0.02 0.015"
             material="quadsim_arm" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor4_disc" type="cylinder" pos="0 0.5 0.025" size="0.12 0.004"
-            material="quadsim_rotor_cw" contype="0" conaffinity="0" group="1" mass="0"/>
+            material="quadsim_rotor_ccw" contype="0" conaffinity="0" group="1" mass="0"/>
       <geom name="rotor4_hub" type="cylinder" pos="0 0.5 0.01" size="0.02 0.015"
             material="quadsim_arm" contype="0" conaffinity="0" group="1" mass="0"/>
       <site name="rotor1" pos="0.5 0 0" size="0.01" rgba="1 1 1 0" group="4"/>

@@ -65,7 +65,7 @@ mjtNum ActBias(const mjModel* m, const mjData* d, int id) {
   return p[kBiasKt] * d->ctrl[id];
 }
 
-// mjcb_passive: rotor gyroscopic torque (3.26) on the free joint's (body-frame) angular dofs and
+// mjcb_passive: rotor gyroscopic torque (sign corrected from (3.26)) on the free joint's (body-frame) angular dofs and
 // the wind force m*D at the subtree COM.
 void Passive(const mjModel* m, mjData* d) {
   const int h = HeaderActuator(m);
@@ -80,10 +80,11 @@ void Passive(const mjModel* m, mjData* d) {
     const int a = static_cast<int>(g[kGainAct0 + k]);
     omega_r += m->actuator_gainprm[a * mjNGAIN + kGainYawSign] * RotorSpeed(m, d, a, bldc);
   }
-  // tau = -J_r Omega_r (w x e_z) = J_r Omega_r (-Q, P, 0), body frame
+  // tau = +J_r Omega_r (w x e_z) = J_r Omega_r (Q, -P, 0), body frame: rotors with yaw reaction
+  // +K_D Omega^2 spin about -z, so the rotors' momentum is -J_r Omega_r e_z (docs/physics.md)
   const mjtNum p_rate = d->qvel[dof], q_rate = d->qvel[dof + 1];
-  d->qfrc_passive[dof] += -j_r * omega_r * q_rate;
-  d->qfrc_passive[dof + 1] += j_r * omega_r * p_rate;
+  d->qfrc_passive[dof] += j_r * omega_r * q_rate;
+  d->qfrc_passive[dof + 1] += -j_r * omega_r * p_rate;
 
   const RunContext* ctx = ContextOf(m, d);
   if (ctx == nullptr || ctx->disturbance == nullptr) return;

@@ -161,7 +161,8 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
       r.actuator = i;
       r.site = m_->actuator_trnid[2 * i];
       const double g5 = m_->actuator_gear[6 * i + 5];
-      r.spin = g5 > 0 ? 1.0 : g5 < 0 ? -1.0 : 0.0;
+      // yaw reaction +K_D Omega^2 on the airframe (gear[5] > 0): the rotor spins about -z
+      r.spin = g5 > 0 ? -1.0 : g5 < 0 ? 1.0 : 0.0;
       const int body = m_->site_bodyid[r.site];
       const Eigen::Vector3d sp(m_->site_pos + 3 * r.site);
       double best = 0.0;

@@ -81,9 +81,9 @@ struct RenderOptions {
   // Rotor decorations on every site-transmission actuator: a two-blade propeller turning in the
   // rotor's spin direction (at a visual rate, `prop_rev_per_s` at hover thrust, scaled by
   // sqrt(thrust / hover thrust) so a stopped rotor stops) and a curved arrow showing that
-  // direction in still frames. Spin direction: counter-clockwise about the site's +z axis when the
-  // actuator's yaw gear (gear[5]) is positive, i.e. the sign of the rotor in the gyroscopic sum
-  // Omega_r = Omega1 - Omega2 + Omega3 - Omega4 (docs/physics.md).
+  // direction in still frames. Spin direction: clockwise about the site's +z axis when the
+  // actuator's yaw gear (gear[5]) is positive (a yaw reaction +K_D Omega^2 on the airframe means
+  // the propeller turns the other way), counter-clockwise when it is negative (docs/physics.md).
   bool rotor_decor = true;
   double prop_rev_per_s = 1.5;
 };

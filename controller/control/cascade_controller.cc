@@ -136,8 +136,8 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
   const double omega_r = airframe_.RelativeRotorSpeed(omega);
   const double jr = airframe_.j_r;
   const Eigen::Vector3d a_vec(
-      (inertia.y() - inertia.z()) / inertia.x() * w.y() * w.z() - jr / inertia.x() * w.y() * omega_r,
-      (inertia.z() - inertia.x()) / inertia.y() * w.x() * w.z() + jr / inertia.y() * w.x() * omega_r,
+      (inertia.y() - inertia.z()) / inertia.x() * w.y() * w.z() + jr / inertia.x() * w.y() * omega_r,
+      (inertia.z() - inertia.x()) / inertia.y() * w.x() * w.z() - jr / inertia.y() * w.x() * omega_r,
       (inertia.x() - inertia.y()) / inertia.z() * w.x() * w.y());
   // T_M (4.18), as BodyRateFromEulerRate(eta)
   Eigen::Matrix3d tm;

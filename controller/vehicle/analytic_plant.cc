@@ -37,10 +37,11 @@ Vector16d AnalyticPlant::Derivative(double t, const PlantState& x, const Actuato
   acc.z() -= a.gravity;
   if (disturbance_ != nullptr) acc += disturbance_->Accel_W(t, x.body.p_W);
   dx.segment<3>(3) = acc;
-  // (3.26): I w_dot = -w x (I w) - J_r Omega_r (w x e_z) + tau
+  // I w_dot = -w x (I w) + J_r Omega_r (w x e_z) + tau: (3.26) with the gyroscopic sign corrected
+  // (rotors with yaw reaction +K_D Omega^2 spin about -z; docs/physics.md)
   const Eigen::Vector3d iw = a.inertia.cwiseProduct(w);
   const Eigen::Vector3d gyro(w.y() * omega_r * a.j_r, -w.x() * omega_r * a.j_r, 0.0);
-  dx.segment<3>(6) = (tau - w.cross(iw) - gyro).cwiseQuotient(a.inertia);
+  dx.segment<3>(6) = (tau - w.cross(iw) + gyro).cwiseQuotient(a.inertia);
   // (3.17)
   dx.segment<3>(9) = EulerRateFromBodyRate(x.body.euler) * w;
   // (3.42) with speed limits [0, omega_max] (projected: the state stops at a bound)

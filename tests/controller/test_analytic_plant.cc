@@ -108,7 +108,8 @@ TEST(AnalyticPlantTest, PlusMixerIs338) {
 
 // GIVEN body rates (P, Q, 0), I_xx = I_yy (so w x I w = 0 for R = 0) and rotors with
 // Omega_r = 20 rad/s whose roll and pitch torques cancel WHEN the derivative is evaluated THEN
-// P_dot = -(J_r/I_xx) Q Omega_r and Q_dot = +(J_r/I_yy) P Omega_r (docs/physics.md, (3.26)) exactly.
+// P_dot = +(J_r/I_xx) Q Omega_r and Q_dot = -(J_r/I_yy) P Omega_r (docs/physics.md: (3.26) with
+// the sign corrected; checked against MuJoCo's hinged rotors in test_plugin) exactly.
 TEST(AnalyticPlantTest, GyroscopicTermHasTheSpecSigns) {
   const Airframe a = Airframe::Thesis();
   AnalyticPlant plant(a);
@@ -119,9 +120,9 @@ TEST(AnalyticPlantTest, GyroscopicTermHasTheSpecSigns) {
   u.u = omega.cwiseProduct(omega);
   const Vector16d dx = plant.Derivative(0.0, x, u);
   const double omega_r = 20.0;
-  EXPECT_NEAR(dx[6], -a.j_r / a.inertia.x() * (-0.25) * omega_r, 1e-15);
-  EXPECT_NEAR(dx[7], a.j_r / a.inertia.y() * 0.5 * omega_r, 1e-15);
-  EXPECT_GT(dx[6], 0.0);  // Q < 0, Omega_r > 0: P grows
+  EXPECT_NEAR(dx[6], a.j_r / a.inertia.x() * (-0.25) * omega_r, 1e-15);
+  EXPECT_NEAR(dx[7], -a.j_r / a.inertia.y() * 0.5 * omega_r, 1e-15);
+  EXPECT_LT(dx[6], 0.0);  // Q < 0, Omega_r > 0: P falls
 }
 
 // GIVEN a constant disturbance D WHEN hovering THEN D is an acceleration added to the COM's

@@ -450,8 +450,9 @@ TEST(GuardTrajectory, CirclePhaseAndDirectionAreTheThesis) {
 // ------------------------------------------------------------------------------------------
 // The attitude terms of (4.35) at non-zero body rates: with eta_dot = T_M^-1 w, the documented
 // tau = I .* (T_M (a_eta - d(T_M^-1)/dt w) - A), where A is the rigid-body and rotor
-// gyroscopic acceleration of (3.26): I w_dot = -w x (I w) - J_r Omega_r (w x e_z) + tau, i.e.
-//   A = ((I_y - I_z) q r - J_r Omega_r q) / I_x, ((I_z - I_x) p r + J_r Omega_r p) / I_y,
+// gyroscopic acceleration of (3.26) with the gyroscopic sign corrected (docs/physics.md):
+// I w_dot = -w x (I w) + J_r Omega_r (w x e_z) + tau, i.e.
+//   A = ((I_y - I_z) q r + J_r Omega_r q) / I_x, ((I_z - I_x) p r - J_r Omega_r p) / I_y,
 //       (I_x - I_y) p q / I_z,   Omega_r = sum_i yaw_sign_i Omega_i.
 // d(T_M^-1)/dt is taken here by a central difference along eta_dot (h = 1e-6: error ~h^2).
 TEST(GuardLawRates, AttitudeTorqueAtNonZeroRatesIsEquation435) {
@@ -488,8 +489,8 @@ TEST(GuardLawRates, AttitudeTorqueAtNonZeroRatesIsEquation435) {
       (EulerRateFromBodyRate(eta + h * eta_dot) - EulerRateFromBodyRate(eta - h * eta_dot)) / (2 * h);
   const double omega_r = omega[0] - omega[1] + omega[2] - omega[3];
   const double jr = af.j_r;
-  const Eigen::Vector3d A(((I.y() - I.z()) * w.y() * w.z() - jr * omega_r * w.y()) / I.x(),
-                          ((I.z() - I.x()) * w.x() * w.z() + jr * omega_r * w.x()) / I.y(),
+  const Eigen::Vector3d A(((I.y() - I.z()) * w.y() * w.z() + jr * omega_r * w.y()) / I.x(),
+                          ((I.z() - I.x()) * w.x() * w.z() - jr * omega_r * w.x()) / I.y(),
                           (I.x() - I.y()) * w.x() * w.y() / I.z());
   const Eigen::Vector3d tau =
       I.cwiseProduct(BodyRateFromEulerRate(eta) * (a_eta - tinv_dot * w) - A);

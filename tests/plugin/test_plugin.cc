@@ -17,7 +17,10 @@
 // against the matching explicit-Euler recurrence.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <memory>
+#include <regex>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -213,10 +216,144 @@ TEST_F(MujocoTest, GyroscopicTermByHand) {
   SetInitialState(*quad, x0, Eigen::Vector4d(310, 300, 310, 300), d.get());  // Omega_r = 20
   mj_forward(m, d.get());
   const double j_r = 2.8385e-5, omega_r = 20.0;
-  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 3], -j_r * omega_r * x0.w_B.y(), 1e-15);
-  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 4], j_r * omega_r * x0.w_B.x(), 1e-15);
+  // tau = +J_r Omega_r (Q, -P, 0) (docs/physics.md)
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 3], j_r * omega_r * x0.w_B.y(), 1e-15);
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 4], -j_r * omega_r * x0.w_B.x(), 1e-15);
   EXPECT_EQ(d->qfrc_passive[quad->qvel_adr() + 5], 0.0);
   (void)omega;
+}
+
+// --- The gyroscopic torque against MuJoCo's own multibody dynamics (issue 12).
+//
+// The reference is a model nobody here wrote the dynamics of: a free frame body carrying four
+// child bodies on hinges about the body z axis, each an axisymmetric rotor (axial inertia J_r,
+// in-plane J_r/2) at a rotor site of the plus layout. A propeller's reaction torque on the
+// airframe is opposite to its spin, so rotor i, whose yaw reaction is sigma_i K_D Omega_i^2
+// (sigma = +1 for rotors 1 and 3), spins at hinge velocity -sigma_i Omega_i about +z. MuJoCo's
+// recursive Newton-Euler then produces the rotors' gyroscopic couple on the frame. Its part in
+// the frame's angular acceleration is the difference between spinning rotors and rotors at rest
+// in the same body state; quadsim's is the difference between J_r and J_r = 0 (the plugin,
+// through mj_forward) and the same for the analytic plant's derivative.
+//
+// The frame's own inertia is the quadsim airframe's minus the rotors' share (in-plane J_r/2 and
+// the parallel-axis m_r l^2), so the reference's composite inertia equals quadsim's and the
+// differences must agree to round-off: the relative rotor speed enters both only through
+// J_r Omega_r (w x e_z), no integration is involved, and a rotor whose centre is on its hinge
+// axis does not move the COM when it spins. 1e-12 rad/s^2 against differences of ~0.3 rad/s^2:
+// the accelerations themselves are ~1e2 rad/s^2 (the rotor torques), so round-off in a
+// difference is ~1e2 * 1e-16 * a few steps of the mass-matrix solve ~ 1e-13 (measured 4e-16).
+// With the sign of (3.26) the gap is 0.59 rad/s^2. Omega_r = +80 rad/s at w = (0.4, -0.3, 0.2)
+// gives dw/dt = (-0.178, -0.237, 0) rad/s^2 in the reference.
+std::string HingedRotorModel(const Airframe& a, double rotor_mass) {
+  const double l = 0.5;
+  const char* pos[4] = {"0.5 0 0", "0 -0.5 0", "-0.5 0 0", "0 0.5 0"};
+  // composite about the COM (at the origin by symmetry): each rotor adds J_r/2 in-plane (J_r
+  // axial) and m_r l^2 about the two axes it is off (x-axis rotors: y and z; y-axis rotors: x, z)
+  const double ixx = a.inertia.x() - 4 * a.j_r / 2 - 2 * rotor_mass * l * l;
+  const double iyy = a.inertia.y() - 4 * a.j_r / 2 - 2 * rotor_mass * l * l;
+  const double izz = a.inertia.z() - 4 * a.j_r - 4 * rotor_mass * l * l;
+  char frame[256], rotor[256];
+  std::snprintf(frame, sizeof(frame),
+                "<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>",
+                a.mass - 4 * rotor_mass, ixx, iyy, izz);
+  std::snprintf(rotor, sizeof(rotor),
+                "<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>",
+                rotor_mass, a.j_r / 2, a.j_r / 2, a.j_r);
+  std::string xml =
+      "<mujoco><compiler angle=\"radian\" inertiafromgeom=\"false\"/>"
+      "<option gravity=\"0 0 0\"/><worldbody><body name=\"frame\"><freejoint/>";
+  xml += frame;
+  for (int i = 0; i < 4; ++i) {
+    xml += std::string("<body pos=\"") + pos[i] + "\"><joint name=\"spin" + std::to_string(i + 1) +
+           "\" type=\"hinge\" axis=\"0 0 1\"/>" + rotor + "</body>";
+  }
+  return xml + "</body></worldbody></mujoco>";
+}
+
+// The frame's angular acceleration [rad/s^2] caused by the spinning rotors in the reference.
+Eigen::Vector3d HingedRotorGyroAccel(const Airframe& a, const Eigen::Vector3d& w_B,
+                                     const Eigen::Vector4d& omega) {
+  const std::string xml = HingedRotorModel(a, 1e-5);
+  std::unique_ptr<mjVFS, void (*)(mjVFS*)> vfs(new mjVFS, [](mjVFS* v) {
+    mj_deleteVFS(v);
+    delete v;
+  });
+  mj_defaultVFS(vfs.get());
+  EXPECT_EQ(mj_makeEmptyFileVFS(vfs.get(), "hinged.xml", static_cast<int>(xml.size())), 0);
+  std::memcpy(vfs->filedata[vfs->nfile - 1], xml.data(), xml.size());
+  char err[1000] = "";
+  mjModel* m = mj_loadXML("hinged.xml", vfs.get(), err, sizeof(err));
+  EXPECT_NE(m, nullptr) << err;
+  if (m == nullptr) return Eigen::Vector3d::Constant(NAN);
+  EXPECT_EQ(m->nv, 10);
+  mjData* d = mj_makeData(m);
+  auto accel = [&](double spin_scale) {
+    mj_resetData(m, d);
+    for (int k = 0; k < 3; ++k) d->qvel[3 + k] = w_B[k];  // free joint: body-frame rates
+    const double sigma[4] = {1, -1, 1, -1};
+    for (int i = 0; i < 4; ++i) d->qvel[6 + i] = -sigma[i] * omega[i] * spin_scale;
+    mj_forward(m, d);
+    return Eigen::Vector3d(d->qacc[3], d->qacc[4], d->qacc[5]);
+  };
+  const Eigen::Vector3d dw = accel(1.0) - accel(0.0);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return dw;
+}
+
+TEST_F(MujocoTest, GyroscopicTorqueMatchesHingedRotors) {
+  constexpr double kTol = 1e-12;  // rad/s^2, see the comment above HingedRotorModel
+  const std::string xml = testing_util::ShippedXmlWithoutScene("quadrotor.xml");
+  auto quad = QuadModel::LoadString(xml, "quadrotor.xml");
+  auto no_gyro = QuadModel::LoadString(
+      std::regex_replace(xml, std::regex("\"quadsim_j_r\" data=\"[^\"]*\""),
+                         "\"quadsim_j_r\" data=\"0\""),
+      "quadrotor.xml (J_r = 0)");
+  ASSERT_GT(quad->airframe().j_r, 0.0);
+  ASSERT_EQ(no_gyro->airframe().j_r, 0.0);
+  const Eigen::Vector3d w_B(0.4, -0.3, 0.2);  // rad/s
+  // both signs of the relative rotor speed: Omega_r = +80 and -80 rad/s
+  for (const Eigen::Vector4d& omega :
+       {Eigen::Vector4d(307, 267, 307, 267), Eigen::Vector4d(267, 307, 267, 307)}) {
+    const double omega_r = omega[0] - omega[1] + omega[2] - omega[3];
+    const Eigen::Vector3d ref = HingedRotorGyroAccel(quad->airframe(), w_B, omega);
+    // quadsim's MuJoCo plant
+    auto plugin_accel = [&](const QuadModel& q) {
+      DataPtr d(mj_makeData(q.model()));
+      State x0;
+      x0.p_W = Eigen::Vector3d(0, 0, 5);
+      x0.w_B = w_B;
+      SetInitialState(q, x0, omega, d.get());
+      mj_forward(q.model(), d.get());
+      return Eigen::Vector3d(d->qacc[q.qvel_adr() + 3], d->qacc[q.qvel_adr() + 4],
+                             d->qacc[q.qvel_adr() + 5]);
+    };
+    const Eigen::Vector3d plugin = plugin_accel(*quad) - plugin_accel(*no_gyro);
+    // the analytic plant
+    auto analytic_accel = [&](const Airframe& a) {
+      AnalyticPlant plant(a);
+      PlantState x;
+      x.body.p_W = Eigen::Vector3d(0, 0, 5);
+      x.body.w_B = w_B;
+      x.omega = omega;
+      const Vector16d dx = plant.Derivative(0.0, x, IdealCommand(omega));
+      return Eigen::Vector3d(dx.segment<3>(6));
+    };
+    const Eigen::Vector3d analytic =
+        analytic_accel(quad->airframe()) - analytic_accel(no_gyro->airframe());
+    std::printf("[measured] Omega_r %+.0f rad/s: MuJoCo hinged rotors dw/dt = (%.4f, %.4f, %.2g), "
+                "plugin (%.4f, %.4f, %.2g), analytic plant (%.4f, %.4f, %.2g) rad/s^2\n",
+                omega_r, ref.x(), ref.y(), ref.z(), plugin.x(), plugin.y(), plugin.z(),
+                analytic.x(), analytic.y(), analytic.z());
+    // the closed form J_r Omega_r (Q, -P, 0) / I, and that the reference is not trivially zero
+    const Airframe& a = quad->airframe();
+    const Eigen::Vector3d closed(a.j_r * omega_r * w_B.y() / a.inertia.x(),
+                                 -a.j_r * omega_r * w_B.x() / a.inertia.y(), 0.0);
+    EXPECT_GT(ref.norm(), 0.2);
+    EXPECT_LT((ref - closed).norm(), kTol) << ref.transpose() << " vs " << closed.transpose();
+    EXPECT_LT((plugin - ref).norm(), kTol) << plugin.transpose() << " vs " << ref.transpose();
+    EXPECT_LT((analytic - ref).norm(), kTol) << analytic.transpose() << " vs " << ref.transpose();
+  }
 }
 
 // A fast gust (2 rad/s) checks that the wind sees each RK4 stage's time; the thesis gust too.
