@@ -1,5 +1,6 @@
 #include "plugin/mujoco_plant.h"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace quadsim {
@@ -20,6 +21,7 @@ MujocoPlant::~MujocoPlant() {
 
 void MujocoPlant::Reset(const State& x, const Eigen::Vector4d& omega) {
   SetInitialState(*quad_, x, omega, d_);
+  last_valid_ = false;
   warnings0_ = Warnings();
 }
 
@@ -34,10 +36,24 @@ void MujocoPlant::Step(double t, double dt, StageControl* control) {
   control_ = nullptr;
 }
 
+State MujocoPlant::state() const {
+  std::memcpy(last_qpos_, d_->qpos + quad_->qpos_adr(), sizeof last_qpos_);
+  std::memcpy(last_qvel_, d_->qvel + quad_->qvel_adr(), sizeof last_qvel_);
+  last_state_ = ReadState(*quad_, d_);
+  last_valid_ = true;
+  return last_state_;
+}
+
 void MujocoPlant::Control(const mjModel*, mjData* d) {
   if (control_ == nullptr) return;  // mj_forward outside Step: keep the last command
-  const ActuatorCommand cmd =
-      control_->AtStage(d->time, ReadState(*quad_, d), ReadRotorSpeeds(*quad_, d));
+  // ReadState is a function of these 13 numbers (and of the model): the same bits give the same
+  // state, so the first stage reuses the state Fly read at the start of the step. Exact.
+  const bool same =
+      last_valid_ &&
+      std::memcmp(last_qpos_, d->qpos + quad_->qpos_adr(), sizeof last_qpos_) == 0 &&
+      std::memcmp(last_qvel_, d->qvel + quad_->qvel_adr(), sizeof last_qvel_) == 0;
+  const ActuatorCommand cmd = control_->AtStage(
+      d->time, same ? last_state_ : ReadState(*quad_, d), ReadRotorSpeeds(*quad_, d));
   WriteCommand(*quad_, cmd, d);
 }
 

@@ -28,7 +28,9 @@ class MujocoPlant : public Plant, private ControlHook {
 
   const Airframe& airframe() const override { return quad_->airframe(); }
   void Reset(const State& x, const Eigen::Vector4d& omega) override;
-  State state() const override { return ReadState(*quad_, d_); }
+  // ReadState, remembered with the free joint's qpos/qvel it was read from: the first stage of the
+  // step that follows sees the same numbers and reuses it instead of reading it again.
+  State state() const override;
   Eigen::Vector4d rotor_speeds() const override { return ReadRotorSpeeds(*quad_, d_); }
   // d->time = t, then one mj_step (dt must be the model's timestep); mjcb_control calls
   // control->AtStage at every stage of the model's integrator.
@@ -49,6 +51,10 @@ class MujocoPlant : public Plant, private ControlHook {
   mjData* d_ = nullptr;
   StageControl* control_ = nullptr;
   int warnings0_ = 0;
+  // The last state() and the free joint's qpos (7) and qvel (6) it was read from.
+  mutable State last_state_;
+  mutable mjtNum last_qpos_[7] = {}, last_qvel_[6] = {};
+  mutable bool last_valid_ = false;
 };
 
 }  // namespace quadsim

@@ -15,6 +15,8 @@ struct Entry {
   fs::file_time_type mtime;
   std::shared_ptr<const QuadModel> model;
   std::map<std::pair<double, int>, Airframe> airframes;  // (mass or -1, mode) -> airframe
+  // (mass or -1, mode) -> the model with both applied, at most kPreparedPerModel
+  std::map<std::pair<double, int>, std::shared_ptr<const QuadModel>> prepared;
 };
 
 std::mutex g_mutex;
@@ -50,6 +52,35 @@ Airframe CachedAirframe(const std::string& path, std::optional<double> mass_kg,
   if (mass_kg) quad->SetMass(*mass_kg);
   quad->SetMode(mode);
   return e.airframes[key] = quad->airframe();
+}
+
+}  // namespace quadsim
+
+namespace quadsim {
+
+std::shared_ptr<const QuadModel> CachedPreparedModel(const std::string& path,
+                                                     std::optional<double> mass_kg,
+                                                     ActuationMode mode) {
+  const auto key = std::make_pair(mass_kg ? *mass_kg : -1.0, static_cast<int>(mode));
+  std::shared_ptr<const QuadModel> base;
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    Entry& e = Lookup(path);
+    auto it = e.prepared.find(key);
+    if (it != e.prepared.end()) return it->second;
+    base = e.model;
+  }
+  // Prepared outside the lock: threaded sweeps over masses prepare in parallel.
+  std::unique_ptr<QuadModel> quad = base->Clone();
+  if (mass_kg) quad->SetMass(*mass_kg);
+  quad->SetMode(mode);
+  std::shared_ptr<const QuadModel> out(quad.release());
+  std::lock_guard<std::mutex> lock(g_mutex);
+  Entry& e = Lookup(path);
+  if (e.model != base) return out;  // the file changed meanwhile: do not keep it
+  if (e.prepared.size() >= kPreparedPerModel) e.prepared.clear();
+  e.prepared.emplace(key, out);
+  return out;
 }
 
 }  // namespace quadsim

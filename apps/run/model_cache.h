@@ -22,6 +22,16 @@ std::shared_ptr<const QuadModel> CachedModel(const std::string& path);
 Airframe CachedAirframe(const std::string& path, std::optional<double> mass_kg,
                         ActuationMode mode);
 
+// The model of `path` with the mass override (when set) and the actuation mode applied, shared
+// read-only (Clone it to fly it): a clone of it is the model Clone + SetMass + SetMode would give,
+// byte for byte, without rebuilding MuJoCo's data three times per flight (each SetMass/SetMode
+// makes a 10 MB mjData). At most kPreparedPerModel combinations are kept per file (a mass sweep
+// flies each mass once). Throws ModelError (not cached).
+constexpr std::size_t kPreparedPerModel = 8;
+std::shared_ptr<const QuadModel> CachedPreparedModel(const std::string& path,
+                                                     std::optional<double> mass_kg,
+                                                     ActuationMode mode);
+
 }  // namespace quadsim
 
 #endif  // QUADSIM_APPS_RUN_MODEL_CACHE_H_

@@ -70,9 +70,7 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false) {
   InstallCallbacks();
   std::unique_ptr<QuadModel> quad;
   try {
-    quad = CachedModel(s.model)->Clone();
-    if (s.mass) quad->SetMass(*s.mass);
-    quad->SetMode(s.actuation);
+    quad = CachedPreparedModel(s.model, s.mass, s.actuation)->Clone();
   } catch (const ModelError& e) {
     throw ScenarioError(s.file + ": key 'model': " + e.what());
   }

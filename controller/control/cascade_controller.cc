@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace quadsim {
 namespace {
@@ -17,6 +18,19 @@ double WrapAngle(double a) {
   return a - M_PI;
 }
 
+bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+}
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+bool SameInputs(const State& xa, const Reference& ra, double ua, const State& xb,
+                const Reference& rb, double ub) {
+  return SameBits(ua, ub) && SameBits(xa.p_W, xb.p_W) && SameBits(xa.v_W, xb.v_W) &&
+         SameBits(xa.w_B, xb.w_B) && SameBits(xa.euler, xb.euler) && SameBits(ra.p, rb.p) &&
+         SameBits(ra.v, rb.v) && SameBits(ra.a, rb.a) && SameBits(ra.psi, rb.psi) &&
+         SameBits(ra.psi_dot, rb.psi_dot) && SameBits(ra.psi_ddot, rb.psi_ddot);
+}
+
 bool ReferenceFinite(const Reference& r) {
   return r.p.allFinite() && r.v.allFinite() && r.a.allFinite() && std::isfinite(r.psi) &&
          std::isfinite(r.psi_dot) && std::isfinite(r.psi_ddot);
@@ -27,9 +41,13 @@ bool ReferenceFinite(const Reference& r) {
 CascadeController::CascadeController(const Airframe& airframe, const Gains& gains)
     : airframe_(airframe), gains_(gains), differentiator_(gains.options) {}
 
-void CascadeController::Reset() { differentiator_.Reset(); }
+void CascadeController::Reset() {
+  differentiator_.Reset();
+  memo_.valid = false;
+}
 
 void CascadeController::set_gains(const Gains& gains) {
+  memo_.valid = false;
   gains_ = gains;
   differentiator_ = DesiredAngleDifferentiator(gains.options);
 }
@@ -87,6 +105,13 @@ CascadeController::Translational CascadeController::ComputeTranslational(const S
   return out;
 }
 
+const CascadeController::Translational& CascadeController::Translation(
+    const State& x, const Reference& r, double u_z, Translational* scratch) const {
+  if (memo_.valid && SameInputs(memo_.x, memo_.r, memo_.u_z, x, r, u_z)) return memo_.tr;
+  *scratch = ComputeTranslational(x, r, u_z);
+  return *scratch;
+}
+
 ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Reference& r,
                                          const Eigen::Vector4d& omega) const {
   ControlOutput out;
@@ -96,7 +121,8 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
   const Eigen::Vector3d& eta = x.euler;
   const double sp = std::sin(eta.x()), cp = std::cos(eta.x());
   const double st = std::sin(eta.y()), ct = std::cos(eta.y());
-  const Translational tr = ComputeTranslational(x, r, cp * ct);
+  Translational scratch;
+  const Translational& tr = Translation(x, r, cp * ct, &scratch);
   out.sliding = tr.sliding;
   out.valid = tr.valid;
   // fallback on invalid translational output: level attitude, no thrust
@@ -160,8 +186,13 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
 void CascadeController::CommitStep(double t, const State& x, const Reference& r,
                                    const Eigen::Vector4d& /*omega*/) {
   if (!x.AllFinite() || !ReferenceFinite(r)) return;
-  const Translational tr =
-      ComputeTranslational(x, r, std::cos(x.euler.x()) * std::cos(x.euler.y()));
+  const double u_z = std::cos(x.euler.x()) * std::cos(x.euler.y());
+  memo_.tr = ComputeTranslational(x, r, u_z);
+  memo_.x = x;
+  memo_.r = r;
+  memo_.u_z = u_z;
+  memo_.valid = true;
+  const Translational& tr = memo_.tr;
   if (!tr.angles_ok) return;  // keep the last good derivatives
   differentiator_.Commit(t, Eigen::Vector2d(tr.angles.phi, tr.angles.theta));
 }

@@ -71,9 +71,23 @@ class CascadeController : public Controller {
   // u_z = cos(phi) cos(theta) of the state (passed in: Compute has the trig already).
   Translational ComputeTranslational(const State& x, const Reference& r, double u_z) const;
 
+  // ComputeTranslational of the last CommitStep, with its inputs: the Compute that follows (the
+  // first stage of the step) has the same state and reference, and then reuses it. A pure
+  // function of (x, r, u_z) and the gains, so reusing it on bitwise-equal inputs is exact.
+  struct TranslationalMemo {
+    bool valid = false;
+    State x;
+    Reference r;
+    double u_z = 0.0;
+    Translational tr;
+  };
+  const Translational& Translation(const State& x, const Reference& r, double u_z,
+                                   Translational* scratch) const;
+
   Airframe airframe_;
   Gains gains_;
   DesiredAngleDifferentiator differentiator_;
+  TranslationalMemo memo_;
 };
 
 // Builds the controller of gains.law() with those gains. Returns null and sets *error naming the
