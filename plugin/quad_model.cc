@@ -322,11 +322,13 @@ void QuadModel::ReadComposite(Airframe* out) {
   const double arm_num = Numeric(m, "quadsim_arm_length", 0.0, &arm_given);
   af.arm_length = arm_sum / 4.0;
   if (arm_given) {
-    if (std::abs(arm_num - af.arm_length) > 1e-3) {
+    // 0.2 % of the arm (1 mm on the thesis's 0.5 m): relative, so the same rounding of the
+    // site positions is accepted on a vehicle of any size.
+    if (std::abs(arm_num - af.arm_length) > 2e-3 * af.arm_length) {
       std::ostringstream os;
       os << "<numeric name=\"quadsim_arm_length\"> = " << arm_num
          << " m disagrees with the rotor sites (mean distance from the COM axis "
-         << af.arm_length << " m)";
+         << af.arm_length << " m; they must agree to 0.2 %)";
       fail(os.str());
     }
     af.arm_length = arm_num;

@@ -108,6 +108,16 @@ int RunCommand(const RunCliOptions& o) {
   try {
     s = LoadScenario(o.scenario, o.sets);
     ValidateScenario(s);
+    // Up front: what the airframe cannot do (always, like MuJoCo's warnings) and, on a
+    // terminal, which model values the scenario overrides (both are in metrics.json too).
+    const AirframeReport report = CheckAirframe(s);
+    const std::vector<std::string> lines = report.Lines();
+    const bool terminal = !o.quiet && isatty(STDERR_FILENO);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (i < report.warnings.size() || terminal) {
+        std::fprintf(stderr, "quadsim: %s: %s\n", s.name.c_str(), lines[i].c_str());
+      }
+    }
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;

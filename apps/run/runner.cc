@@ -158,8 +158,43 @@ void PutIfFinite(nlohmann::json* obj, const std::string& key, double v) {
   if (std::isfinite(v)) (*obj)[key] = v;
 }
 
+// The frame body's mass [kg] (what the scenario key `mass` sets).
+double BodyMass(const QuadModel& q) { return q.model()->body_mass[q.body_id()]; }
+
+AirframeReport MakeAirframeReport(const Scenario& s, const QuadModel& flown,
+                                  const FlightLoop& loop) {
+  AirframeReport rep;
+  const Airframe& a = flown.airframe();
+  if (const std::string w = a.HoverWarning(); !w.empty()) rep.warnings.push_back(w);
+  // Thrust the reference asks for, m |a_ref + g e_z| (wind and the transient to the reference
+  // not counted), sampled at up to 20000 points of the run, against the rotors' maximum.
+  const double t_max = 4.0 * a.k_t * a.MaxSteadyRotorSpeed() * a.MaxSteadyRotorSpeed();
+  const long long n = std::min<long long>(20000, std::llround(s.duration / s.dt));
+  double need = 0.0, t_need = 0.0;
+  for (long long k = 0; k <= n; ++k) {
+    const double t = s.duration * static_cast<double>(k) / static_cast<double>(std::max(1LL, n));
+    const Reference ref = loop.trajectory().At(t);
+    const double f = a.mass * (ref.a + Eigen::Vector3d(0, 0, a.gravity)).norm();
+    if (f > need) {
+      need = f;
+      t_need = t;
+    }
+  }
+  if (rep.warnings.empty() && need > t_max) {
+    std::ostringstream os;
+    os << "no thrust margin for the trajectory: it needs up to " << need << " N (m |a_ref + g| at t = "
+       << t_need << " s), the rotors give at most " << t_max << " N";
+    rep.warnings.push_back(os.str());
+  }
+  if (s.mass) {
+    rep.overrides["mass"] = {{"model", BodyMass(*CachedModel(s.model))}, {"flown", BodyMass(flown)}};
+  }
+  return rep;
+}
+
 nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const RunResult& r,
-                           const Airframe& plant, const Airframe& believed) {
+                           const Airframe& plant, const Airframe& believed,
+                           const AirframeReport& report, double body_mass) {
   nlohmann::json j;
   j["status"] = ToString(r.status);
   if (r.status_time >= 0) {
@@ -207,12 +242,17 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   j["real_time_factor"] = r.real_time_factor;
   j["setup_time"] = r.setup_time;
   j["frames"] = r.frames;
+  if (!report.warnings.empty()) j["airframe_warnings"] = report.warnings;
+  if (!report.overrides.empty()) j["overrides"] = report.overrides;
   nlohmann::json echo;
   try {
     echo = YamlToJson(YAML::Load(s.resolved_yaml));
   } catch (const YAML::Exception&) {
     echo = s.resolved_yaml;
   }
+  // The echo says the frame body mass flown also when the model set it (no `mass` key).
+  if (echo.is_object() && !echo.contains("mass")) echo["mass"] = body_mass;
+  if (echo.is_null()) echo = {{"mass", body_mass}};
   j["scenario"] = {{"name", s.name},
                    {"file", s.file},
                    {"model", s.model},
@@ -332,6 +372,24 @@ void ValidateScenario(const Scenario& s) {
   std::unique_ptr<Disturbance> wind = MakeWind(s);
 }
 
+std::vector<std::string> AirframeReport::Lines() const {
+  std::vector<std::string> lines;
+  for (const std::string& w : warnings) lines.push_back("warning: " + w);
+  for (const auto& [key, v] : overrides.items()) {
+    std::ostringstream os;
+    os << "the scenario overrides the model's " << key << ": " << v["model"].dump() << " in the model, "
+       << v["flown"].dump() << " flown";
+    lines.push_back(os.str());
+  }
+  return lines;
+}
+
+AirframeReport CheckAirframe(const Scenario& s) {
+  std::unique_ptr<QuadModel> quad = MakeModel(s, /*headless=*/true);
+  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
+  return MakeAirframeReport(s, *quad, *loop);
+}
+
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   auto wall = [&] {
@@ -422,7 +480,8 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
     r.real_time_factor = flight_wall > 0 ? r.t_end / flight_wall : 0.0;
     Airframe believed = quad->airframe();
     if (s.controller_mass) believed.mass = *s.controller_mass;
-    r.metrics = MetricsJson(s, mr, r, quad->airframe(), believed);
+    r.metrics = MetricsJson(s, mr, r, quad->airframe(), believed,
+                            MakeAirframeReport(s, *quad, *loop), BodyMass(*quad));
     if (o.progress) {
       Progress p{r.t_end, s.duration, r.frames, recorder ? recorder->total() : 0, r.wall_time};
       o.progress(p);

@@ -95,6 +95,20 @@ struct RunResult {
 // controller) without running it. Throws ScenarioError on bad input.
 void ValidateScenario(const Scenario& scenario);
 
+// What the run reports about its airframe before the flight (issue 14), in the run summary and
+// metrics.json (`airframe_warnings`, `overrides`, each present only when not empty): warnings
+// (the vehicle cannot hover; the trajectory needs more thrust than the rotors give) and every
+// model value the scenario or --set overrides, with the model's and the flown value.
+struct AirframeReport {
+  std::vector<std::string> warnings;
+  nlohmann::json overrides = nlohmann::json::object();  // key -> {model, flown}
+  // One line per warning and override, for the run summary.
+  std::vector<std::string> Lines() const;
+};
+// The report of a scenario (builds its model and flight loop; throws ScenarioError like
+// ValidateScenario).
+AirframeReport CheckAirframe(const Scenario& scenario);
+
 // Flies the scenario. Bad input throws ScenarioError; a MuJoCo error or other internal failure
 // gives status kError with the message (the process is never killed). Flight outcomes
 // (diverged, crashed) are results, not errors.

@@ -1,7 +1,8 @@
 # The thesis circle flown by the airframe with a rigid 0.5 kg payload hung 0.15 m below the hub
 # (models/quadrotor_payload.xml). Both the plant and the controller read mass and inertia from
 # the MJCF: the controller sees 2.0 kg total and the combined inertia about the COM.
-# No `mass:` key here: it would override the whole airframe's mass.
+# No `mass:` key (none of the shipped scenarios has one): the model's masses are flown; a `mass:`
+# key would override the frame body's mass (the payload adds to it).
 description: "Thesis circle with a 0.5 kg payload body (edit the MJCF to change it)"
 model: ../../models/quadrotor_payload.xml
 controller: bsmc

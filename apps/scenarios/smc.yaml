@@ -6,5 +6,4 @@ gains: ../gains/smc.yaml
 trajectory: {type: circle, cx: 0, cy: 0.5, radius: 0.5, period: 40, z: 3}
 duration: 50
 initial: {position: [0, 0, 0], euler: [0, 0, 0.5]}
-mass: 1.5
 video: {camera: chase}

@@ -10,5 +10,4 @@ initial: {position: [0, 0, 0], euler: [0, 0, 0.5]}
 switching:
   position: {function: sat, boundary: 0.1}
   attitude: sign
-mass: 1.5
 video: {camera: fixed}

@@ -1,5 +1,6 @@
 #include "controller/vehicle/airframe.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -68,22 +69,97 @@ double Airframe::RelativeRotorSpeed(const Eigen::Vector4d& omega) const {
   return r;
 }
 
+double Airframe::MixerConditionNumber() const {
+  double r = 0.0;
+  for (const Rotor& rotor : rotors) r += rotor.p_B.head<2>().norm() / 4.0;
+  if (!(r > 0.0) || !(k_t > 0.0) || !(k_d > 0.0)) return INFINITY;
+  Eigen::Matrix4d m = Mixer();
+  m.row(0) /= k_t;
+  m.row(1) /= k_t * r;
+  m.row(2) /= k_t * r;
+  m.row(3) /= k_d;
+  if (!m.allFinite()) return INFINITY;
+  const Eigen::Vector4d sv = Eigen::JacobiSVD<Eigen::Matrix4d>(m).singularValues();
+  return sv[3] > 0.0 ? sv[0] / sv[3] : INFINITY;
+}
+
+double Airframe::MaxSteadyRotorSpeed() const {
+  if (mode != ActuationMode::kBldc || !(motor.v_max > 0.0)) return omega_max;
+  // a2 W^2 + a1 W + a0 - d V = 0, the larger root (a2 >= 0; linear when a2 = 0)
+  const double c = motor.a0 - motor.d * motor.v_max;
+  double w = omega_max;
+  if (motor.a2 > 0.0) {
+    w = (-motor.a1 + std::sqrt(motor.a1 * motor.a1 - 4.0 * motor.a2 * c)) / (2.0 * motor.a2);
+  } else if (motor.a1 > 0.0) {
+    w = -c / motor.a1;
+  }
+  return std::isfinite(w) ? std::clamp(w, 0.0, omega_max) : omega_max;
+}
+
+double Airframe::ThrustToWeight() const {
+  const double w = MaxSteadyRotorSpeed();
+  return 4.0 * k_t * w * w / (mass * gravity);
+}
+
+// Every check is relative to the vehicle's own scale. A similarity with every length and every
+// mass multiplied by s, time and gravity kept, maps a valid airframe to a valid one with the
+// same flight in units of its size: forces go as m*g ~ s, so K_T ~ s (Omega unchanged);
+// torques as force x length ~ s^2, so K_D ~ s^2; inertias as m*l^2 ~ s^3, as is J_r; Omega_max
+// and the motor constants a0, a1, a2, d (units of 1/s, 1/rad, V) are unchanged. Under it the
+// normalised mixer, thrust-to-weight, the inertia ratios and the products-of-inertia ratio do not
+// change, so neither does the verdict (tests/controller/test_airframe.cc, at s = 1e-3 and 1e3).
 std::string Airframe::Validate() const {
   std::ostringstream err;
-  if (!(mass > 0.0) || !std::isfinite(mass)) err << "mass must be > 0 (got " << mass << "); ";
+  auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!finite_positive(mass)) err << "mass must be > 0 (got " << mass << "); ";
+  bool inertia_ok = true;
   for (int i = 0; i < 3; ++i) {
-    if (!(inertia[i] > 0.0)) err << "inertia[" << i << "] must be > 0 (got " << inertia[i] << "); ";
+    if (!finite_positive(inertia[i])) {
+      err << "inertia[" << i << "] must be > 0 (got " << inertia[i] << "); ";
+      inertia_ok = false;
+    }
   }
-  if (!(k_t > 0.0)) err << "k_t must be > 0 (got " << k_t << "); ";
-  if (!(k_d > 0.0)) err << "k_d must be > 0 (got " << k_d << "); ";
-  if (!(j_r >= 0.0)) err << "j_r must be >= 0 (got " << j_r << "); ";
-  if (!(omega_max > 0.0)) err << "omega_max must be > 0 (got " << omega_max << "); ";
-  if (!(arm_length > 0.0)) err << "arm_length must be > 0 (got " << arm_length << "); ";
-  if (!(motor.d > 0.0)) err << "motor d must be > 0 (got " << motor.d << "); ";
-  if (std::abs(Mixer().determinant()) < 1e-30) err << "rotor layout gives a singular mixer; ";
+  // A rigid body's principal moments satisfy I_a + I_b >= I_c (equality for a flat body);
+  // relative tolerance 1e-9 for rounding in the input.
+  if (inertia_ok) {
+    for (int c = 0; c < 3; ++c) {
+      const double a = inertia[(c + 1) % 3], b = inertia[(c + 2) % 3];
+      if (a + b < inertia[c] * (1.0 - 1e-9)) {
+        err << "inertia " << inertia.transpose()
+            << " kg m^2 violates the triangle inequality (I_a + I_b >= I_c) of a rigid body; ";
+        break;
+      }
+    }
+  }
+  if (!finite_positive(k_t)) err << "k_t must be > 0 (got " << k_t << "); ";
+  if (!finite_positive(k_d)) err << "k_d must be > 0 (got " << k_d << "); ";
+  if (!(std::isfinite(j_r) && j_r >= 0.0)) err << "j_r must be >= 0 (got " << j_r << "); ";
+  if (!finite_positive(omega_max)) err << "omega_max must be > 0 (got " << omega_max << "); ";
+  if (!finite_positive(arm_length)) err << "arm_length must be > 0 (got " << arm_length << "); ";
+  if (!finite_positive(motor.d)) err << "motor d must be > 0 (got " << motor.d << "); ";
+  if (!finite_positive(gravity)) err << "gravity must be > 0 (got " << gravity << "); ";
+  // Dimensionless: at 1e6 the allocation keeps about ten of its sixteen digits; the plus and X
+  // layouts give sqrt(2).
+  const double cond = MixerConditionNumber();
+  if (!(cond <= kMaxMixerCondition)) {
+    err << "rotor layout gives a singular or ill-conditioned mixer (condition number of the "
+           "normalised mixer "
+        << cond << ", limit " << kMaxMixerCondition
+        << "; check the rotor sites and their spin directions); ";
+  }
   std::string s = err.str();
   if (s.size() >= 2) s.resize(s.size() - 2);
   return s;
+}
+
+std::string Airframe::HoverWarning() const {
+  const double tw = ThrustToWeight();
+  if (tw >= 1.0) return "";
+  std::ostringstream os;
+  os << "thrust-to-weight ratio " << tw << " < 1: the rotors give at most "
+     << 4.0 * k_t * MaxSteadyRotorSpeed() * MaxSteadyRotorSpeed() << " N for a weight of "
+     << mass * gravity << " N, the vehicle cannot hover";
+  return os.str();
 }
 
 }  // namespace quadsim

@@ -48,6 +48,9 @@ struct Rotor {
   double yaw_sign = 1.0;  // +1: reaction torque +K_D*Omega^2 about body z; -1: the opposite
 };
 
+// Largest condition number of the normalised mixer (Airframe::MixerConditionNumber) accepted.
+constexpr double kMaxMixerCondition = 1e6;
+
 struct Airframe {
   double mass = 1.5;  // kg, total (body + payload)
   Eigen::Vector3d inertia = Eigen::Vector3d(3.8278e-3, 3.8278e-3, 7.1345e-4);  // kg m^2, about COM
@@ -83,8 +86,25 @@ struct Airframe {
   // Signed rotor relative speed Omega_r = sum_i yaw_sign_i * Omega_i, as in (3.20).
   double RelativeRotorSpeed(const Eigen::Vector4d& omega) const;
 
-  // Empty when valid, else a message naming the offending field.
+  // Condition number (largest / smallest singular value) of the normalised mixer: rows divided
+  // by K_T, K_T*r, K_T*r and K_D with r the mean horizontal rotor distance from the COM, so it is
+  // dimensionless and the same for a vehicle of any size (sqrt(2) for the plus and X layouts).
+  // Infinite when singular.
+  double MixerConditionNumber() const;
+  // Maximum thrust over weight, ThrustMax() / (m g), with the rotor speed limited to
+  // MaxSteadyRotorSpeed() in bldc mode.
+  double ThrustToWeight() const;
+  // The highest rotor speed [rad/s] the actuation can hold: omega_max, or in bldc mode the steady
+  // speed at VMax() when that is lower.
+  double MaxSteadyRotorSpeed() const;
+
+  // Empty when valid, else a message naming the offending field. Every check is relative to the
+  // vehicle's own scale (grams to tens of kilograms give the same verdict for the same shape;
+  // tests/controller/test_airframe.cc scales an airframe by 1e-3 and 1e3).
   std::string Validate() const;
+  // Empty when the vehicle can hover, else why not (thrust-to-weight below 1). Not an error: the
+  // run flies and reports it (metrics.json airframe_warnings).
+  std::string HoverWarning() const;
 };
 
 }  // namespace quadsim

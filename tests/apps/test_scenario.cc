@@ -77,8 +77,9 @@ TEST(Scenario, ThesisScenariosUseSpecSection6Settings) {
     EXPECT_EQ(s.integrator, "rk4");
     EXPECT_EQ(s.dt, 1e-3);
     EXPECT_EQ(s.initial.euler.z(), 0.5);
-    ASSERT_TRUE(s.mass.has_value());
-    EXPECT_EQ(*s.mass, 1.5);
+    // 1.5 kg is the model's (models/quadrotor.xml): the scenario does not override it.
+    EXPECT_FALSE(s.mass.has_value());
+    EXPECT_EQ(CheckAirframe(s).overrides.size(), 0u);
     EXPECT_EQ(s.duration, std::string(name) == "circle" ? 50.0 : 20.0);
     EXPECT_EQ(s.trajectory, name);
   }

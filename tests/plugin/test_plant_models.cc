@@ -389,6 +389,47 @@ TEST_F(MujocoTest, RefusesOtherStructuralErrors) {
   }
 }
 
+// Inertia that no rigid body has (I_zz > I_xx + I_yy) is refused by MuJoCo's compiler with its
+// own message, kept whole after the file name; a layout without roll authority (rotors 2 and 4
+// moved onto the x axis) by the scale-free mixer check (controller/vehicle/airframe.cc).
+TEST_F(MujocoTest, RefusesImpossibleInertiaAndSingularLayouts) {
+  ExpectRefused(Edit(PlusXml(), "diaginertia=\"3.8278e-3 3.8278e-3 7.1345e-4\"",
+                     "diaginertia=\"3.8278e-3 3.8278e-3 8e-3\""),
+                {"MJCF load failed", "inertia must satisfy A + B >= C"});
+  std::string xml = Edit(PlusXml(), "<site name=\"rotor2\" pos=\"0 -0.5 0\"",
+                         "<site name=\"rotor2\" pos=\"0.25 0 0\"");
+  xml = Edit(xml, "<site name=\"rotor4\" pos=\"0 0.5 0\"", "<site name=\"rotor4\" pos=\"-0.25 0 0\"");
+  xml = Edit(xml, "<numeric name=\"quadsim_arm_length\" data=\"0.5\"/>", "");
+  ExpectRefused(xml, {"invalid airframe", "singular or ill-conditioned mixer"});
+}
+
+// GIVEN the thesis MJCF scaled by 1e-3 in every length and mass (K_T x 1e-3, K_D x 1e-6,
+// inertia and J_r x 1e-9: the similarity of controller/vehicle/airframe.cc) THEN it loads (the
+// old absolute determinant check refused it) with the scaled airframe, to 1e-12 relative.
+TEST_F(MujocoTest, AcceptsTheThesisVehicleAtAThousandthOfItsSize) {
+  std::string xml = PlusXml();
+  xml = Edit(xml, "mass=\"1.5\" diaginertia=\"3.8278e-3 3.8278e-3 7.1345e-4\"",
+             "mass=\"1.5e-3\" diaginertia=\"3.8278e-12 3.8278e-12 7.1345e-13\"");
+  xml = Edit(xml, "\"quadsim_k_t\" data=\"2.9842e-5\"", "\"quadsim_k_t\" data=\"2.9842e-8\"");
+  xml = Edit(xml, "\"quadsim_k_d\" data=\"3.232e-7\"", "\"quadsim_k_d\" data=\"3.232e-13\"");
+  xml = Edit(xml, "\"quadsim_j_r\" data=\"2.8385e-5\"", "\"quadsim_j_r\" data=\"2.8385e-14\"");
+  xml = Edit(xml, "<numeric name=\"quadsim_arm_length\" data=\"0.5\"/>",
+             "<numeric name=\"quadsim_arm_length\" data=\"0.5e-3\"/>");
+  for (const char* site : {"<site name=\"rotor1\" pos=\"0.5 0 0\"", "<site name=\"rotor2\" pos=\"0 -0.5 0\"",
+                           "<site name=\"rotor3\" pos=\"-0.5 0 0\"", "<site name=\"rotor4\" pos=\"0 0.5 0\""}) {
+    std::string to = site;
+    to = std::regex_replace(to, std::regex("0\\.5"), "0.5e-3");
+    xml = Edit(xml, site, to);
+  }
+  auto quad = QuadModel::LoadString(xml, "milli.xml");
+  const Airframe& a = quad->airframe();
+  EXPECT_NEAR(a.mass / 1.5e-3, 1.0, 1e-12);
+  EXPECT_NEAR(a.arm_length / 0.5e-3, 1.0, 1e-12);
+  EXPECT_NEAR(a.inertia.x() / 3.8278e-12, 1.0, 1e-12);
+  EXPECT_NEAR(a.HoverSpeed() / Airframe::Thesis().HoverSpeed(), 1.0, 1e-12);
+  EXPECT_NEAR(a.MixerConditionNumber(), std::sqrt(2.0), 1e-9);
+}
+
 // The shipped MJCF models: the Airframe comes from the rotor sites of the model, and its
 // allocation inverts its mixer (tests/controller checks the built-in airframes the same way).
 TEST(Allocation, ShippedModelsAllocationTimesMixerIsIdentity) {

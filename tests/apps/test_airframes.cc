@@ -1,0 +1,115 @@
+// Any airframe a user brings (issue 14): the model owns its mass and inertia unless the scenario
+// overrides them, an override is reported (model value, flown value), a vehicle that cannot hover
+// is reported up front, not discovered as a crash.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "apps/io/scenario.h"
+#include "apps/run/runner.h"
+#include "tests/apps/test_util.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string SourcePath(const std::string& rel) { return std::string(QUADSIM_SOURCE_DIR) + "/" + rel; }
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// models/quadrotor.xml with its frame mass replaced by `mass` (text), written with scene.xml into
+// a temp folder; returns the model's path.
+std::string ThesisModelWithMass(const testing_util::TempDir& tmp, const std::string& mass) {
+  std::string xml = ReadFile(SourcePath("models/quadrotor.xml"));
+  const std::string from = "mass=\"1.5\" diaginertia";
+  const size_t at = xml.find(from);
+  EXPECT_NE(at, std::string::npos);
+  xml.replace(at, from.size(), "mass=\"" + mass + "\" diaginertia");
+  tmp.Write("scene.xml", ReadFile(SourcePath("models/scene.xml")));
+  return tmp.Write("my_quad.xml", xml);
+}
+
+RunResult Fly(const std::string& scenario, std::vector<std::string> sets) {
+  sets.push_back("video.enabled=false");
+  RunOptions o;
+  o.keep_timeseries = false;
+  return RunScenario(LoadScenario(scenario, sets), o);
+}
+
+// GIVEN the shipped set point (no mass key) and a user's MJCF whose body is 2.5 kg WHEN flown
+// with only --set model=PATH THEN 2.5 kg is flown (metrics.json mass, the controller's mass and
+// the echoed scenario), nothing is reported as overridden, and the flight is ok (1 s: the thesis
+// gains lift 2.5 kg, T/W = 188.5 N / 24.5 N = 7.7).
+TEST(Airframes, AScenarioWithoutMassFliesTheModelsMass) {
+  testing_util::TempDir tmp("quadsim_test_airframes");
+  const std::string model = ThesisModelWithMass(tmp, "2.5");
+  const RunResult r = Fly(SourcePath("apps/scenarios/setpoint.yaml"), {"model=" + model, "duration=1"});
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
+  EXPECT_EQ(r.metrics["mass"].get<double>(), 2.5);
+  EXPECT_EQ(r.metrics["controller_mass"].get<double>(), 2.5);
+  EXPECT_EQ(r.metrics["scenario"]["yaml"]["mass"].get<double>(), 2.5);
+  EXPECT_FALSE(r.metrics.contains("overrides"));
+  EXPECT_FALSE(r.metrics.contains("airframe_warnings"));
+}
+
+// GIVEN the same model WHEN the scenario overrides the mass (--set mass=3) THEN 3 kg is flown and
+// metrics.json says so: overrides.mass = {model: 2.5, flown: 3}; the run summary's lines say it.
+TEST(Airframes, AMassOverrideIsReportedWithModelAndFlownValue) {
+  testing_util::TempDir tmp("quadsim_test_airframes");
+  const std::string model = ThesisModelWithMass(tmp, "2.5");
+  const std::string setpoint = SourcePath("apps/scenarios/setpoint.yaml");
+  const RunResult r = Fly(setpoint, {"model=" + model, "mass=3", "duration=1"});
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
+  EXPECT_EQ(r.metrics["mass"].get<double>(), 3.0);
+  ASSERT_TRUE(r.metrics.contains("overrides"));
+  EXPECT_EQ(r.metrics["overrides"]["mass"]["model"].get<double>(), 2.5);
+  EXPECT_EQ(r.metrics["overrides"]["mass"]["flown"].get<double>(), 3.0);
+  const std::vector<std::string> lines =
+      CheckAirframe(LoadScenario(setpoint, {"model=" + model, "mass=3"})).Lines();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("overrides the model's mass: 2.5 in the model, 3"), std::string::npos)
+      << lines[0];
+}
+
+// GIVEN the thesis model at 25 kg (T/W = 188.5 / 245.25 = 0.77) WHEN flown THEN the report says
+// up front that it cannot hover (metrics.json airframe_warnings and CheckAirframe), and the
+// flight is a result (it falls: crashed), not an error.
+TEST(Airframes, AVehicleThatCannotHoverIsReportedUpFront) {
+  testing_util::TempDir tmp("quadsim_test_airframes");
+  const std::string model = ThesisModelWithMass(tmp, "25");
+  const std::string setpoint = SourcePath("apps/scenarios/setpoint.yaml");
+  const AirframeReport rep = CheckAirframe(LoadScenario(setpoint, {"model=" + model}));
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  EXPECT_NE(rep.warnings[0].find("thrust-to-weight ratio 0.76"), std::string::npos) << rep.warnings[0];
+  const RunResult r = Fly(setpoint, {"model=" + model, "duration=3"});
+  EXPECT_NE(r.status, FlightStatus::kError) << r.error;
+  ASSERT_TRUE(r.metrics.contains("airframe_warnings"));
+  EXPECT_EQ(r.metrics["airframe_warnings"][0].get<std::string>(), rep.warnings[0]);
+}
+
+// GIVEN the thesis vehicle on a figure eight at omega = 3 rad/s with 4 m amplitudes (y = 4
+// sin(2 omega t): |a_y| up to 4 x 6^2 = 144 m/s^2, so 1.5 kg x |a + g| >= 216 N against the
+// rotors' 188.5 N) THEN "no thrust margin" is reported; the thesis eight (2 m/s^2) has margin.
+TEST(Airframes, ATrajectoryBeyondTheThrustIsReported) {
+  const AirframeReport rep = CheckAirframe(LoadScenario(
+      SourcePath("apps/scenarios/setpoint.yaml"),
+      {"trajectory={type: eight, ax: 4, ay: 4, omega: 3}", "duration=3"}));
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  EXPECT_NE(rep.warnings[0].find("no thrust margin for the trajectory"), std::string::npos)
+      << rep.warnings[0];
+  // the thesis eight itself has margin
+  EXPECT_TRUE(CheckAirframe(LoadScenario(SourcePath("apps/scenarios/eight.yaml"))).warnings.empty());
+}
+
+}  // namespace
+}  // namespace quadsim
