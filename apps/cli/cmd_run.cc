@@ -152,7 +152,7 @@ int RunCommand(const RunCliOptions& o) {
   const std::string csv_path = (fs::path(dir) / "timeseries.csv").string();
   std::unique_ptr<CsvStream> csv;
   try {
-    csv = std::make_unique<CsvStream>(csv_path, TimeSeriesColumnNames());
+    csv = std::make_unique<CsvStream>(csv_path, TimeSeriesColumnNames(), /*background=*/true);
   } catch (const OutputError& e) {
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());

@@ -127,8 +127,8 @@ bool PrepareOutputDir(const std::string& dir) {
   return true;
 }
 
-CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns)
-    : path_(std::move(path)), tmp_(TempName(path_)) {
+CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns, bool background)
+    : path_(std::move(path)), tmp_(TempName(path_)), background_(background) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) throw OutputError(path_ + ": cannot create the file");
   buf_.reserve(kBuffer);
@@ -137,21 +137,87 @@ CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns)
     buf_ += columns[c];
   }
   buf_ += '\n';
+  if (background_) {
+    blocks_ = 1;
+    current_.values.reserve(kBlockRows * std::max<std::size_t>(columns.size(), 1));
+    current_.widths.reserve(kBlockRows);
+    writer_ = std::thread([this] { WriterLoop(); });
+  }
 }
 
 CsvStream::~CsvStream() {
+  StopWriter();
   if (fd_ >= 0) ::close(fd_);
   if (!committed_) std::remove(tmp_.c_str());
 }
 
 void CsvStream::Row(const double* values, std::size_t n) {
+  ++rows_;
+  if (!background_) {
+    Format(values, n);
+    return;
+  }
+  current_.values.insert(current_.values.end(), values, values + n);
+  current_.widths.push_back(static_cast<std::uint32_t>(n));
+  if (current_.widths.size() >= kBlockRows) Hand();
+}
+
+void CsvStream::Format(const double* values, std::size_t n) {
   for (std::size_t c = 0; c < n; ++c) {
     if (c) buf_ += ',';
     AppendNumber(&buf_, values[c]);
   }
   buf_ += '\n';
-  ++rows_;
   if (buf_.size() > kBuffer - 4096) Flush();
+}
+
+void CsvStream::Hand() {
+  if (current_.widths.empty()) return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  queue_.push_back(std::move(current_));
+  ready_.notify_one();
+  // A block to fill next: a spare one, a new one while fewer than kBlocks exist, else wait.
+  room_.wait(lock, [&] { return !spare_.empty() || blocks_ < kBlocks; });
+  if (!spare_.empty()) {
+    current_ = std::move(spare_.front());
+    spare_.pop_front();
+  } else {
+    current_ = Block();
+    ++blocks_;
+  }
+  current_.values.clear();
+  current_.widths.clear();
+}
+
+void CsvStream::WriterLoop() {
+  for (;;) {
+    Block b;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      ready_.wait(lock, [&] { return !queue_.empty() || closing_; });
+      if (queue_.empty()) return;  // closing, and nothing left
+      b = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    const double* v = b.values.data();
+    for (std::uint32_t w : b.widths) {
+      if (!failed_) Format(v, w);
+      v += w;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    spare_.push_back(std::move(b));
+    room_.notify_one();
+  }
+}
+
+void CsvStream::StopWriter() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  ready_.notify_one();
+  writer_.join();
 }
 
 void CsvStream::Flush() {
@@ -171,6 +237,10 @@ void CsvStream::Flush() {
 }
 
 void CsvStream::Commit() {
+  if (background_) {
+    Hand();
+    StopWriter();  // the writer has formatted every row
+  }
   Flush();
   const bool closed = ::close(fd_) == 0;
   fd_ = -1;

@@ -4,7 +4,12 @@
 #ifndef QUADSIM_APPS_OUTPUTS_H_
 #define QUADSIM_APPS_OUTPUTS_H_
 
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
 #include <functional>
+#include <mutex>
+#include <thread>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -33,11 +38,18 @@ bool PrepareOutputDir(const std::string& dir);
 // a 1 MiB buffer into a temporary file beside `path` (the same name scheme as WriteFileAtomic);
 // Commit() flushes it and renames it to `path`. Destroyed without a Commit (a failed, cancelled
 // or bad run) it removes the temporary file: `path` is never seen half-written, and an existing
-// `path` stays whole until the new file is complete. Memory: the buffer, whatever the duration.
+// `path` stays whole until the new file is complete.
+//
+// With `background` (quadsim run), the numbers are turned into text and written by a thread of
+// the stream's own, in blocks of kBlockRows rows, so the flight does not wait for it: Row()
+// only copies the values. At most kBlocks blocks exist (the flight waits when the writer is that
+// far behind): memory is bounded whatever the duration (about 2 MiB for 48 columns).
 class CsvStream : public RowSink {
  public:
+  static constexpr std::size_t kBlockRows = 2048;
+  static constexpr std::size_t kBlocks = 3;
   // Creates the temporary file and writes the header. Throws OutputError naming `path`.
-  CsvStream(std::string path, const std::vector<std::string>& columns);
+  CsvStream(std::string path, const std::vector<std::string>& columns, bool background = false);
   ~CsvStream() override;
   CsvStream(const CsvStream&) = delete;
   CsvStream& operator=(const CsvStream&) = delete;
@@ -49,11 +61,28 @@ class CsvStream : public RowSink {
   long long rows() const { return rows_; }
 
  private:
+  struct Block {
+    std::vector<double> values;
+    std::vector<std::uint32_t> widths;  // values per row
+  };
+  void Format(const double* values, std::size_t n);  // appends one row's text, flushing
   void Flush();
+  void Hand();           // the current block to the writer thread
+  void WriterLoop();
+  void StopWriter();     // lets the writer finish the queue, joins it
   std::string path_, tmp_, buf_;
   int fd_ = -1;
   bool failed_ = false, committed_ = false;
   long long rows_ = 0;
+  // Background writing.
+  bool background_ = false;
+  Block current_;
+  std::deque<Block> queue_, spare_;
+  std::size_t blocks_ = 0;  // blocks in existence (current_ included)
+  bool closing_ = false;
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::thread writer_;
 };
 
 // timeseries.csv of a whole series in memory (the bytes CsvStream writes for the same rows).

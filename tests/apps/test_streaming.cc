@@ -106,6 +106,37 @@ TEST(Streaming, StreamedRowsAndCsvEqualTheInMemorySeries) {
   EXPECT_EQ(only.data, keep.data);
 }
 
+// The background writer (quadsim run's) writes the bytes the synchronous one writes: rows
+// spanning several blocks (and a partial last one), rows of varying width, values that need
+// every digit; and destroyed uncommitted with blocks still queued, it leaves nothing.
+TEST(Streaming, BackgroundWriterWritesTheSameBytes) {
+  TempDir tmp;
+  const std::size_t n_rows = 5 * CsvStream::kBlockRows + 17;
+  {
+    CsvStream sync(tmp.Path("sync.csv"), {"t", "a", "b"});
+    CsvStream bg(tmp.Path("bg.csv"), {"t", "a", "b"}, /*background=*/true);
+    for (std::size_t k = 0; k < n_rows; ++k) {
+      const double row[3] = {k * 1e-3, std::sin(0.1 * k) / 3.0, 1.0 / (k + 1.0)};
+      const std::size_t w = k % 7 == 0 ? 2 : 3;
+      sync.Row(row, w);
+      bg.Row(row, w);
+    }
+    sync.Commit();
+    bg.Commit();
+    EXPECT_EQ(bg.rows(), static_cast<long long>(n_rows));
+  }
+  const std::string a = Slurp(tmp.Path("sync.csv"));
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), static_cast<long>(n_rows + 1));
+  EXPECT_EQ(Slurp(tmp.Path("bg.csv")), a);
+  {
+    CsvStream bg(tmp.Path("gone.csv"), {"t"}, /*background=*/true);
+    const double v = 1.5;
+    for (std::size_t k = 0; k < 4 * CsvStream::kBlockRows; ++k) bg.Row(&v, 1);
+  }
+  EXPECT_FALSE(fs::exists(tmp.Path("gone.csv")));
+  EXPECT_EQ(Entries(tmp.path()).size(), 2u);  // sync.csv, bg.csv: no temporary file left
+}
+
 // A stream destroyed without Commit (the run failed, was cancelled, or threw) removes its
 // temporary file: no file at all is left, and an earlier file of that name stays whole.
 TEST(Streaming, UncommittedStreamLeavesNoFileAndKeepsTheOldOne) {
