@@ -6,11 +6,13 @@
 #   P/lib/libquadsim_{controller,plugin,render,app}.a
 #   P/lib/quadsim/libquadsim_video.so   the video module, loaded by bin/quadsim only for a video
 #       (apps/run/video_module.h)
+#   P/lib/quadsim/libquadsim_sta.so   the super-twisting example law (apps/laws/super_twisting)
 #   P/include/quadsim/{controller,plugin,apps}/...   with -I P/include/quadsim the source tree's
 #       includes work: #include "controller/control/flight_loop.h"
 #   P/lib/cmake/quadsim/quadsim-config.cmake   find_package(quadsim) with the targets
-#       quadsim::controller (no MuJoCo), quadsim::plugin, quadsim::render, quadsim::app and the
-#       executable quadsim::quadsim
+#       quadsim::controller (no MuJoCo), quadsim::plugin, quadsim::render, quadsim::app, the
+#       header-only quadsim::law_abi (the C ABI of a control law) and the executable
+#       quadsim::quadsim
 include(CMakePackageConfigHelpers)
 
 set(QUADSIM_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/quadsim")
@@ -24,7 +26,12 @@ foreach(lib ${QUADSIM_LIBRARIES})
   target_include_directories(${lib} PUBLIC $<INSTALL_INTERFACE:${QUADSIM_INSTALL_INCLUDEDIR}>)
 endforeach()
 
-install(TARGETS quadsim ${QUADSIM_LIBRARIES} EXPORT quadsim-targets
+# The header-only C ABI of control laws (controller/abi/quadsim_law.h): quadsim::law_abi.
+set_target_properties(quadsim_law_abi PROPERTIES EXPORT_NAME law_abi)
+target_include_directories(quadsim_law_abi INTERFACE
+                           $<INSTALL_INTERFACE:${QUADSIM_INSTALL_INCLUDEDIR}>)
+
+install(TARGETS quadsim ${QUADSIM_LIBRARIES} quadsim_law_abi EXPORT quadsim-targets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

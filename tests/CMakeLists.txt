@@ -40,6 +40,24 @@ if(TARGET bench_render)
   target_link_libraries(bench_render PRIVATE quadsim_render)
 endif()
 
+# Control laws through the C ABI (test_own_law): the super-twisting example linked directly
+# beside its shared library, and one deliberately broken library per defect (laws/bad_law.cc).
+set(QUADSIM_BAD_LAWS version symbol nan_start nan_later params create rotors)
+foreach(kind ${QUADSIM_BAD_LAWS})
+  add_library(bad_law_${kind} SHARED ${CMAKE_CURRENT_SOURCE_DIR}/apps/laws/bad_law.cc)
+  string(TOUPPER ${kind} upper)
+  target_compile_definitions(bad_law_${kind} PRIVATE BAD_${upper})
+  target_include_directories(bad_law_${kind} PRIVATE ${PROJECT_SOURCE_DIR})
+  set_target_properties(bad_law_${kind} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                        ${CMAKE_CURRENT_BINARY_DIR}/laws)
+  add_dependencies(test_own_law bad_law_${kind})
+endforeach()
+add_dependencies(test_own_law quadsim_sta)
+target_link_libraries(test_own_law PRIVATE quadsim_sta_static)
+target_compile_definitions(test_own_law PRIVATE
+                           QUADSIM_STA_LIBRARY="$<TARGET_FILE:quadsim_sta>"
+                           QUADSIM_BAD_LAW_DIR="${CMAKE_CURRENT_BINARY_DIR}/laws")
+
 # The installed package (tests/install/test_install.sh): an install moved away from the build
 # runs shipped scenarios from its own share folder, and a project finds it with find_package.
 foreach(mode run consumer)

@@ -1,6 +1,7 @@
 // quadsim compare [--out DIR] [--threads N] [--plant P] [--actuation A] [--mass KG]
 //                 [--heavy-mass KG] [--duration S] [--scenario FILE]
 //                 [--gains-bsmc F] [--gains-smc F] [--gains-bsc F] [--zoom T0,T1] [--quiet]
+//                 [--law LIB.so[,name=value...]]...
 //
 // BSMC vs SMC vs BSC on the thesis circle (thesis Table 5-5, Figs. 5.37-5.41).
 // See apps/studies/README.md.
@@ -139,6 +140,9 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--gains-bsc", opts->spec.gains_bsc, "gains file (default apps/gains/bsc.yaml)");
   cmd->add_option("--zoom", opts->zoom, "window of the zoomed control figures, s (default 10,10.1)")
       ->delimiter(',');
+  cmd->add_option("--law", opts->spec.laws,
+                  "LIB.so[,name=value,...]: also fly a law loaded through the C ABI "
+                  "(docs/own-law.md); repeatable");
   cmd->add_flag("!--no-hold", opts->spec.hold,
                 "skip the zero-order-hold (digital controller) flights on the analytic plant");
   cmd->add_flag("--quiet", opts->quiet, "no progress output");

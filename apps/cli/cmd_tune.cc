@@ -72,7 +72,7 @@ int RunTuneCommand(const TuneCliOptions& o) {
     std::fprintf(stderr,
                  "quadsim tune: %s, %zu gains, %zu scenario(s), swarm %d x %d iterations, "
                  "%s plant, %d thread(s)\n",
-                 ToString(spec.law), spec.names.size(), spec.scenarios.size(),
+                 TuneLawName(spec).c_str(), spec.names.size(), spec.scenarios.size(),
                  spec.pso.swarm_size, spec.pso.iterations, ToString(spec.plant), threads);
   }
   auto progress = [&](const TuneProgress& p) {
@@ -104,7 +104,7 @@ int RunTuneCommand(const TuneCliOptions& o) {
     return kExitInternal;
   }
   std::printf("\n%s tuned on the %s plant in %.1f s (%lld flights, %d threads)\n",
-              ToString(spec.law), ToString(spec.plant), result.wall_time, result.flights,
+              TuneLawName(spec).c_str(), ToString(spec.plant), result.wall_time, result.flights,
               result.threads);
   PrintEvaluation("start gains:", spec, result.start_eval);
   PrintEvaluation("tuned gains:", spec, result.best_eval);

@@ -165,7 +165,70 @@ void CheckWind(InputReader& parent, const WindConfig& w) {
   r.Fail(key, v.IsDefined() ? v : n, what);
 }
 
+// The cascade laws' gains keys do not apply to a loaded law.
+void ReadPluginLaw(InputReader& parent, const YAML::Node& n, Scenario* s) {
+  const LawChoice choice = ReadLawChoice(parent, n);
+  s->law = choice.law;
+  s->law_params = choice.params;
+  s->controller = s->law->name();
+  for (const char* key : {"gains", "gains_override", "switching"}) {
+    const YAML::Node g = parent.Get(key);
+    if (g.IsDefined()) {
+      parent.Fail(key, g, std::string("applies to the built-in laws (bsmc, smc, bsc), not to "
+                                      "the loaded law '") + s->controller +
+                              "': use controller.params");
+    }
+  }
+}
+
 }  // namespace
+
+LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n) {
+  LawChoice out;
+  InputReader c = parent.Sub(n, "controller");
+  const YAML::Node pn = c.Get("plugin");
+  if (!pn.IsDefined()) c.Fail("plugin", n, "required: the path of the law's shared library");
+  const std::string path = c.ExistingFile("plugin");
+  std::string error;
+  out.law = LawLibrary::Load(fs::absolute(path).lexically_normal().string(), &error);
+  if (!out.law) c.Fail("plugin", pn, error);
+  const std::string& name = out.law->name();
+  if (name == "bsmc" || name == "smc" || name == "bsc") {
+    c.Fail("plugin", pn, "control law library '" + out.law->path() +
+                             "': quadsim_law_name() '" + name + "' is a built-in law's name");
+  }
+  const YAML::Node params = c.Get("params");
+  if (params.IsDefined()) {
+    if (!params.IsMap()) c.Fail("params", params, "expected a map of name: number");
+    InputReader p = c.Sub(params, "params");
+    for (const std::string& k : p.Keys()) {
+      const YAML::Node v = p.Get(k);
+      if (!v.IsDefined()) continue;
+      const double value = p.ToNumber(k, v);
+      std::vector<double> values;
+      if (!out.law->Resolve({{k, value}}, &values, &error)) p.Fail(k, v, error);
+      out.params[k] = value;
+    }
+    p.Finish();
+  }
+  c.Finish();
+  return out;
+}
+
+std::string LawChoiceYaml(const LawLibrary& law, const std::map<std::string, double>& params) {
+  std::ostringstream os;
+  os.precision(17);
+  std::string path;
+  for (char ch : law.path()) path += ch == '\'' ? std::string("''") : std::string(1, ch);
+  os << "{plugin: '" << path << "', params: {";
+  bool first = true;
+  for (const auto& [k, v] : params) {
+    os << (first ? "" : ", ") << k << ": " << v;
+    first = false;
+  }
+  os << "}}";
+  return os.str();
+}
 
 // Looked up at run time in the data folder (apps/io/data_dir.h): nothing is compiled in.
 std::string DefaultModelPath() { return DataDir() + "/models/quadrotor.xml"; }
@@ -196,8 +259,9 @@ Scenario ReadScenario(InputReader r) {
   }
   s.mass = r.OptionalNumber("mass", 0.0, 1000.0, /*lo_open=*/true);
   s.controller_mass = r.OptionalNumber("controller_mass", 0.0, 1000.0, true);
-  {
-    YAML::Node n = r.Get("controller");
+  if (YAML::Node n = r.Get("controller"); n.IsDefined() && n.IsMap()) {
+    ReadPluginLaw(r, n, &s);
+  } else {
     s.controller = r.Choice("controller", "bsmc", {"bsmc", "smc", "bsc"});
     ControlLaw law = ControlLaw::kBsmc;
     if (!ParseControlLaw(s.controller, &law)) r.Fail("controller", n, "unknown controller");

@@ -10,14 +10,17 @@
 #define QUADSIM_APPS_SCENARIO_H_
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
+#include <yaml-cpp/yaml.h>
 
 #include "apps/io/input_error.h"  // ScenarioError
+#include "controller/abi/law_library.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/control/gains.h"
 #include "controller/wind/wind.h"
@@ -54,7 +57,11 @@ struct Scenario {
   std::string model;        // absolute or cwd-relative path of the MJCF
   std::optional<double> mass;             // kg, overrides the airframe body mass
   std::optional<double> controller_mass;  // kg, mass the controller believes (default: true)
-  std::string controller = "bsmc";        // bsmc | smc | bsc
+  std::string controller = "bsmc";        // bsmc | smc | bsc, or the loaded law's name
+  // `controller: {plugin: LIB.so, params: {...}}`: a law loaded through the C ABI
+  // (controller/abi/quadsim_law.h) flies instead of `gains`; null for the built-in laws.
+  std::shared_ptr<const LawLibrary> law;
+  std::map<std::string, double> law_params;  // the scenario's params (checked; defaults apart)
   std::string gains_file;                 // gains file used ("" = the law's built-in defaults)
   // The resolved gains: the law's defaults (thesis Table 5-2 for bsmc), then the gains file,
   // then `switching`, then `gains_override`. Studies may edit them before RunScenario.
@@ -77,6 +84,18 @@ struct Scenario {
   // The effective scenario (file plus overrides) as YAML text, echoed into metrics.json.
   std::string resolved_yaml;
 };
+
+// `controller: {plugin: LIB.so, params: {name: number, ...}}` at node n of parent (the map
+// holding `controller`): the library loaded (path relative to the file) and checked, the params
+// checked against its declared list. Throws ScenarioError naming the key and the library.
+struct LawChoice {
+  std::shared_ptr<const LawLibrary> law;
+  std::map<std::string, double> params;
+};
+class InputReader;
+LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n);
+// The same choice as a `--set controller=...` value (absolute path, full precision).
+std::string LawChoiceYaml(const LawLibrary& law, const std::map<std::string, double>& params);
 
 // The shipped default model, gains and scenario folder: models/quadrotor.xml,
 // apps/gains/thesis.yaml and apps/scenarios of the data folder (DataDir(), apps/io/data_dir.h:

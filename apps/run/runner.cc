@@ -236,6 +236,7 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   j["mass"] = plant.mass;
   j["controller_mass"] = believed.mass;
   j["controller"] = s.controller;
+  if (s.law) j["controller_plugin"] = {{"library", s.law->path()}, {"params", s.law_params}};
   j["actuation"] = ToString(s.actuation);
   j["trajectory"] = s.trajectory;
   j["wall_time"] = r.wall_time;
@@ -257,7 +258,8 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
                    {"file", s.file},
                    {"model", s.model},
                    {"gains_file", s.gains_file},
-                   {"gains", s.gains.ToParamMap()},
+                   {"gains", s.law ? nlohmann::json::object()  // a loaded law has no gains
+                                   : nlohmann::json(s.gains.ToParamMap())},
                    {"duration", s.duration},
                    {"dt", s.dt},
                    {"integrator", s.integrator},
@@ -497,7 +499,9 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
 std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& plant) {
   FlightLoopConfig config;
   ControlLaw law;
-  if (!ParseControlLaw(s.controller, &law) || law != s.gains.law()) {
+  config.law = s.law;  // a loaded law (controller/abi/) when set, else the gains' law
+  config.law_params = s.law_params;
+  if (!s.law && (!ParseControlLaw(s.controller, &law) || law != s.gains.law())) {
     throw ScenarioError(s.file + ": key 'controller': '" + s.controller +
                         "' does not match the law of its gains (" + ToString(s.gains.law()) + ")");
   }
@@ -510,6 +514,24 @@ std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& pl
   std::string error;
   std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
   if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
+  if (s.law) {
+    // A loaded law is asked once, at the initial state, before anything flies: a library that
+    // cannot give a finite command there is refused as bad input; later it ends the flight
+    // (status diverged, the reason naming the library and the symbol).
+    State x0;
+    x0.p_W = s.initial.position;
+    x0.euler = s.initial.euler;
+    const Eigen::Vector4d omega0 = s.initial.rotor_speeds
+                                       ? *s.initial.rotor_speeds
+                                       : Eigen::Vector4d::Constant(plant.HoverSpeed());
+    loop->Reset();
+    loop->CommitStep(0.0, x0, omega0);
+    loop->Compute(0.0, x0, omega0, nullptr);
+    if (loop->controller().Fault(&error)) {
+      throw ScenarioError(s.file + ": key 'controller.plugin': " + error);
+    }
+    loop->Reset();
+  }
   return loop;
 }
 

@@ -1,6 +1,9 @@
 #include "apps/study/study_compare.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -65,6 +68,7 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
   struct Item {
     std::string name, law, gains;
     double mass;
+    std::string plugin = "";  // a loaded law: the `controller=` value (gains = its library)
   };
   std::vector<Item> items = {
       {"BSMC", "bsmc", spec.gains_bsmc.empty() ? DefaultGains("bsmc") : spec.gains_bsmc, spec.mass},
@@ -90,10 +94,47 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
   // Paths given on the command line are relative to the working folder: made absolute here so
   // that the base scenario does not resolve them again against its own folder.
   for (auto& it : items) it.gains = fs::absolute(it.gains).lexically_normal().string();
+  std::vector<std::size_t> held = {0, 1, 2};
+  for (const std::string& arg : spec.laws) {
+    // LIB[,name=value...]
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = arg.find(',', start);
+      parts.push_back(arg.substr(start, comma == std::string::npos ? comma : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    const std::string where = "compare: key '--law': '" + arg + "': ";
+    std::error_code ec;
+    if (parts[0].empty() || !fs::is_regular_file(parts[0], ec)) {
+      throw ScenarioError(where + "file not found: " + parts[0]);
+    }
+    std::string error;
+    const std::shared_ptr<const LawLibrary> law =
+        LawLibrary::Load(fs::absolute(parts[0]).lexically_normal().string(), &error);
+    if (!law) throw ScenarioError(where + error);
+    std::map<std::string, double> params;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      const std::size_t eq = parts[i].find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? NAN : std::strtod(parts[i].c_str() + eq + 1, &end);
+      if (eq == std::string::npos || end == parts[i].c_str() + eq + 1 || *end != '\0') {
+        throw ScenarioError(where + "expected name=number, got '" + parts[i] + "'");
+      }
+      params[parts[i].substr(0, eq)] = v;
+    }
+    std::vector<double> values;
+    if (!law->Resolve(params, &values, &error)) throw ScenarioError(where + error);
+    std::string name = law->name();
+    for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    held.push_back(items.size());
+    items.push_back({name, law->name(), law->path(), spec.mass, LawChoiceYaml(*law, params)});
+  }
   std::vector<CompareRun> runs;
   const std::size_t n_stage = items.size();
   if (spec.hold) {
-    for (int i = 0; i < 3; ++i) {
+    for (std::size_t i : held) {
       Item h = items[i];
       h.name += " (hold)";
       items.push_back(h);
@@ -103,6 +144,7 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
     const Item& it = items[k];
     std::vector<std::string> ov = {"controller=" + it.law, "gains=" + it.gains,
                                    "gains_override=~", "switching=~", "mass=" + Num17(it.mass)};
+    if (!it.plugin.empty()) ov[0] = "controller=" + it.plugin, ov[1] = "gains=~";
     if (!spec.actuation.empty()) ov.push_back("actuation=" + spec.actuation);
     if (spec.duration > 0) ov.push_back("duration=" + Num17(spec.duration));
     CompareRun r;
@@ -185,7 +227,8 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
   bool any_hold = false;
   for (const auto& r : runs) any_hold = any_hold || r.hold;
   if (any_hold) {
-    md << "\nThe same three with a digital controller: evaluated once per step and held over the "
+    md << "\nThe same " << (spec.laws.empty() ? "three" : "laws")
+       << " with a digital controller: evaluated once per step and held over the "
           "step (zero-order hold at " << G10(1.0 / s0.dt) << " Hz), analytic plant. With the "
           "controller evaluated at every RK4 stage (above, docs/reproduction.md), a sign() switching term "
           "switches between the stages of a step, so the logged first-stage inputs look smooth "
@@ -213,8 +256,14 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
   }
   md << "\nThe chattering index is the total variation per second of each control input over the "
         "run (docs/metrics.md). Gains: ";
-  for (std::size_t i = 0; i < runs.size() && i < 3; ++i) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (i >= 3 && (runs[i].hold || !runs[i].scenario.law)) continue;
     md << (i ? ", " : "") << runs[i].name << " `" << runs[i].gains_file << "`";
+    if (runs[i].scenario.law) {
+      md << " (loaded law";
+      for (const auto& [k, v] : runs[i].scenario.law_params) md << ", " << k << " " << G10(v);
+      md << ")";
+    }
   }
   md << ".\n";
   return md.str();
@@ -264,7 +313,7 @@ std::vector<std::string> WriteCompareOutputs(const std::string& dir, const Compa
       if (runs[i].controller == "smc") smc_hold = &runs[i];
       continue;
     }
-    if (i < 3) {
+    if (i < 3 || runs[i].scenario.law) {
       nominal.push_back({title, &coarse[i]});
       nominal_full.push_back({title, &runs[i].flight.trace});
     }

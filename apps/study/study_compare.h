@@ -26,11 +26,15 @@ struct CompareSpec {
   // (zero-order hold at 1/dt, FlyOptions::zero_order_hold), where sign() chattering shows in
   // the logged inputs and their chattering index.
   bool hold = true;
+  // Laws loaded through the C ABI (controller/abi/), flown beside the three (and held too):
+  // "LIB.so" or "LIB.so,name=value,..." (declared parameters; path relative to the working
+  // folder). Each gives a row named after the law (upper case).
+  std::vector<std::string> laws;
 };
 
 struct CompareRun {
-  std::string name;     // "BSMC", "SMC", "BSC", "SMC 12 kg", "BSMC (hold)", ...
-  std::string controller;
+  std::string name;     // "BSMC", "SMC", "BSC", "SMC 12 kg", "BSMC (hold)", "STA", ...
+  std::string controller;  // bsmc | smc | bsc or a loaded law's name (scenario.law set)
   bool hold = false;    // zero-order-hold controller on the analytic plant
   double mass = 0.0;
   std::string gains_file;

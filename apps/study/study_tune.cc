@@ -82,13 +82,26 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   InputReader r = InputReader::Parse(text, file, dir, overrides);
   TuneSpec spec;
   spec.file = file;
-  {
-    YAML::Node n = r.Get("controller");
+  if (YAML::Node n = r.Get("controller"); n.IsDefined() && n.IsMap()) {
+    const LawChoice choice = ReadLawChoice(r, n);
+    spec.law_library = choice.law;
+    for (const LawParam& p : choice.law->params()) {
+      const auto it = choice.params.find(p.name);
+      spec.law_start[p.name] = it != choice.params.end() ? it->second : p.default_value;
+    }
+    for (const char* key : {"gains", "gains_override"}) {
+      if (r.Has(key)) {
+        r.Fail(key, r.node()[key],
+               "applies to the built-in laws (bsmc, smc, bsc), not to the loaded law '" +
+                   choice.law->name() + "': use controller.params");
+      }
+    }
+  } else {
     const std::string c = r.Choice("controller", "bsmc", {"bsmc", "smc", "bsc"});
     if (!ParseControlLaw(c, &spec.law)) r.Fail("controller", n, "unknown controller");
   }
   spec.start = Gains::Default(spec.law);
-  {
+  if (!spec.law_library) {
     YAML::Node n = r.Get("gains");
     spec.start_file = r.ExistingFile("gains");
     if (!spec.start_file.empty()) {
@@ -100,7 +113,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       }
     }
   }
-  if (r.Has("gains_override")) {
+  if (!spec.law_library && r.Has("gains_override")) {
     InputReader g = r.Child("gains_override");
     for (const std::string& k : g.Keys()) {
       YAML::Node v = g.Get(k);
@@ -117,8 +130,17 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   spec.init_spread = r.Number("init_spread", 1.0, 1e-6, 1e6);
   spec.verify = r.Bool("verify", true);
 
-  // Tuned gains and bounds.
-  const std::vector<std::string> all = spec.start.Names();
+  // Tuned gains (or a loaded law's declared parameters) and bounds.
+  std::vector<std::string> all = spec.start.Names();
+  const std::string what = spec.law_library ? "parameter" : "gain";
+  if (spec.law_library) {
+    all.clear();
+    for (const LawParam& p : spec.law_library->params()) all.push_back(p.name);
+    if (all.empty()) {
+      r.Fail("controller", r.node()["controller"],
+             "the loaded law '" + spec.law_library->name() + "' declares no parameter to tune");
+    }
+  }
   {
     YAML::Node n = r.Get("tune");
     if (!n.IsDefined() || (n.IsScalar() && n.Scalar() == "all")) {
@@ -129,8 +151,8 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
         if (std::find(all.begin(), all.end(), name) == all.end()) {
           std::string list;
           for (const auto& a : all) list += (list.empty() ? "" : ", ") + a;
-          r.Fail("tune", n[i], "'" + name + "' is not a gain of " + ToString(spec.law) +
-                                   " (gains: " + list + ")");
+          r.Fail("tune", n[i], "'" + name + "' is not a " + what + " of " + TuneLawName(spec) +
+                                   " (" + what + "s: " + list + ")");
         }
         if (std::find(spec.names.begin(), spec.names.end(), name) != spec.names.end()) {
           r.Fail("tune", n[i], "'" + name + "' is listed twice");
@@ -138,7 +160,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
         spec.names.push_back(name);
       }
     } else {
-      r.Fail("tune", n, "expected 'all' or a non-empty list of gain names, got " +
+      r.Fail("tune", n, "expected 'all' or a non-empty list of " + what + " names, got " +
                             InputReader::Describe(n));
     }
   }
@@ -150,7 +172,9 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
                          double* h) {
     const std::vector<double> b = rr.ToNumbers(k, n);
     if (b.size() != 2) rr.Fail(k, n, "expected [lower, upper]");
-    if (b[0] < 0) rr.Fail(k, n, "gains must be >= 0: lower bound " + Num(b[0]));
+    if (!spec.law_library && b[0] < 0) {
+      rr.Fail(k, n, "gains must be >= 0: lower bound " + Num(b[0]));
+    }
     if (!(b[1] > b[0])) rr.Fail(k, n, "upper bound must be above the lower bound");
     *l = b[0];
     *h = b[1];
@@ -161,6 +185,23 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
   }
   spec.pso.lower = Eigen::VectorXd::Constant(static_cast<int>(spec.names.size()), lo);
   spec.pso.upper = Eigen::VectorXd::Constant(static_cast<int>(spec.names.size()), hi);
+  if (spec.law_library) {
+    // The declared bounds, unless `bounds` narrows them all (bounds_override: one).
+    const bool given = r.node()["bounds"].IsDefined();
+    for (std::size_t i = 0; i < spec.names.size(); ++i) {
+      const LawParam& p = spec.law_library->params()[spec.law_library->Find(spec.names[i])];
+      if (given && (lo < p.lower || hi > p.upper)) {
+        r.Fail("bounds", r.node()["bounds"],
+               "[" + Num(lo) + ", " + Num(hi) + "] leaves the bounds [" + Num(p.lower) + ", " +
+                   Num(p.upper) + "] law '" + spec.law_library->name() + "' declares for '" +
+                   p.name + "'");
+      }
+      if (!given) {
+        spec.pso.lower[i] = p.lower;
+        spec.pso.upper[i] = p.upper;
+      }
+    }
+  }
   if (r.Has("bounds_override")) {
     InputReader b = r.Child("bounds_override");
     for (const std::string& k : b.Keys()) {
@@ -169,6 +210,13 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       if (pos == spec.names.end()) b.Fail(k, v, "not a tuned gain (see 'tune')");
       const int i = static_cast<int>(pos - spec.names.begin());
       read_bounds(b, k, v, &spec.pso.lower[i], &spec.pso.upper[i]);
+      if (spec.law_library) {
+        const LawParam& p = spec.law_library->params()[spec.law_library->Find(k)];
+        if (spec.pso.lower[i] < p.lower || spec.pso.upper[i] > p.upper) {
+          b.Fail(k, v, "leaves the bounds [" + Num(p.lower) + ", " + Num(p.upper) + "] law '" +
+                           spec.law_library->name() + "' declares");
+        }
+      }
     }
   }
 
@@ -178,7 +226,11 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
     ParseStudyPlant(p, &spec.plant);
   }
   std::vector<std::string> common;  // overrides applied to every scenario
-  common.push_back(std::string("controller=") + ToString(spec.law));
+  if (spec.law_library) {
+    common.push_back("controller=" + LawChoiceYaml(*spec.law_library, spec.law_start));
+  } else {
+    common.push_back(std::string("controller=") + ToString(spec.law));
+  }
   common.push_back("gains=~");
   common.push_back("gains_override=~");
   common.push_back("switching=~");
@@ -259,10 +311,8 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
     p.Finish();
   }
   if (spec.init != "random") {
-    const Eigen::VectorXd v = spec.start.ToVector();
     const int dim = static_cast<int>(spec.names.size());
-    Eigen::VectorXd x0(dim);
-    for (int i = 0; i < dim; ++i) x0[i] = v[spec.index[i]];
+    const Eigen::VectorXd x0 = StartPoint(spec);
     spec.pso.initial = {x0};
     if (spec.init == "around_start") {
       // Own generator (seeded from the PSO seed), so the PSO's own draws are unchanged.
@@ -302,6 +352,28 @@ Gains GainsAt(const TuneSpec& spec, const Eigen::VectorXd& x) {
   return g;
 }
 
+std::map<std::string, double> LawParamsAt(const TuneSpec& spec, const Eigen::VectorXd& x) {
+  std::map<std::string, double> p = spec.law_start;
+  for (std::size_t i = 0; i < spec.names.size(); ++i) p[spec.names[i]] = x[i];
+  return p;
+}
+
+Eigen::VectorXd StartPoint(const TuneSpec& spec) {
+  const int dim = static_cast<int>(spec.names.size());
+  Eigen::VectorXd x0(dim);
+  if (spec.law_library) {
+    for (int i = 0; i < dim; ++i) x0[i] = spec.law_start.at(spec.names[i]);
+  } else {
+    const Eigen::VectorXd v = spec.start.ToVector();
+    for (int i = 0; i < dim; ++i) x0[i] = v[spec.index[i]];
+  }
+  return x0;
+}
+
+std::string TuneLawName(const TuneSpec& spec) {
+  return spec.law_library ? spec.law_library->name() : std::string(ToString(spec.law));
+}
+
 double FlightCost(const TuneSpec& spec, const Flight& f) {
   const double p = spec.failure_penalty;
   if (f.ok()) {
@@ -318,9 +390,15 @@ double FlightCost(const TuneSpec& spec, const Flight& f) {
 
 namespace {
 
-Flight FlyWith(const TuneScenario& ts, const Gains& g, StudyPlant plant) {
+// With the gains g, or (law_params non-null) the loaded law's parameters.
+Flight FlyWith(const TuneScenario& ts, const Gains& g, StudyPlant plant,
+               const std::map<std::string, double>* law_params = nullptr) {
   Scenario s = ts.scenario;
-  s.gains = g;
+  if (law_params != nullptr) {
+    s.law_params = *law_params;
+  } else {
+    s.gains = g;
+  }
   FlyOptions o;
   o.plant = plant;
   o.final_error = false;
@@ -343,6 +421,20 @@ TuneEvaluation EvaluateGains(const TuneSpec& spec, const Gains& gains, StudyPlan
   return e;
 }
 
+TuneEvaluation EvaluateLawParams(const TuneSpec& spec, const std::map<std::string, double>& params,
+                                 StudyPlant plant, int threads) {
+  TuneEvaluation e;
+  const int m = static_cast<int>(spec.scenarios.size());
+  e.flights.resize(m);
+  e.costs.resize(m);
+  ParallelFor(m, threads, [&](int s) {
+    e.flights[s] = FlyWith(spec.scenarios[s], spec.start, plant, &params);
+    e.costs[s] = FlightCost(spec, e.flights[s]);
+  });
+  for (int s = 0; s < m; ++s) e.cost += spec.scenarios[s].weight * e.costs[s];
+  return e;
+}
+
 TuneResult RunTune(const TuneSpec& spec, int threads,
                    const std::function<void(const TuneProgress&)>& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -352,7 +444,12 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
   TuneResult result;
   result.threads = threads <= 0 ? DefaultThreadCount() : threads;
   const int m = static_cast<int>(spec.scenarios.size());
-  result.start_eval = EvaluateGains(spec, spec.start, spec.plant, result.threads);
+  const bool law = spec.law_library != nullptr;
+  auto evaluate = [&](const Gains& g, const std::map<std::string, double>& p, StudyPlant plant) {
+    return law ? EvaluateLawParams(spec, p, plant, result.threads)
+               : EvaluateGains(spec, g, plant, result.threads);
+  };
+  result.start_eval = evaluate(spec.start, spec.law_start, spec.plant);
   result.flights += m;
   const long long total =
       static_cast<long long>(spec.pso.swarm_size) * (spec.pso.iterations + 1) * m + 2LL * m;
@@ -361,13 +458,21 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
   auto cost = [&](const std::vector<Eigen::VectorXd>& xs, std::vector<double>* costs) {
     const int n = static_cast<int>(xs.size());
     std::vector<Gains> gains;
+    std::vector<std::map<std::string, double>> params;
     gains.reserve(n);
-    for (const auto& x : xs) gains.push_back(GainsAt(spec, x));
+    for (const auto& x : xs) {
+      if (law) {
+        params.push_back(LawParamsAt(spec, x));
+      } else {
+        gains.push_back(GainsAt(spec, x));
+      }
+    }
     std::vector<double> c(static_cast<std::size_t>(n) * m);
     std::vector<char> failed(static_cast<std::size_t>(n) * m, 0);
     ParallelFor(n * m, result.threads, [&](int job) {
       const int i = job / m, s = job % m;
-      const Flight f = FlyWith(spec.scenarios[s], gains[i], spec.plant);
+      const Flight f = law ? FlyWith(spec.scenarios[s], spec.start, spec.plant, &params[i])
+                           : FlyWith(spec.scenarios[s], gains[i], spec.plant);
       c[job] = FlightCost(spec, f);
       failed[job] = f.ok() ? 0 : 1;
     });
@@ -400,11 +505,12 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
   };
   result.pso = RunPso(spec.pso, cost);
   result.best = GainsAt(spec, result.pso.best);
-  result.best_eval = EvaluateGains(spec, result.best, spec.plant, result.threads);
+  if (law) result.best_params = LawParamsAt(spec, result.pso.best);
+  result.best_eval = evaluate(result.best, result.best_params, spec.plant);
   result.flights += m;
   if (spec.verify && spec.plant != StudyPlant::kMujoco) {
-    result.start_verify = EvaluateGains(spec, spec.start, StudyPlant::kMujoco, result.threads);
-    result.best_verify = EvaluateGains(spec, result.best, StudyPlant::kMujoco, result.threads);
+    result.start_verify = evaluate(spec.start, spec.law_start, StudyPlant::kMujoco);
+    result.best_verify = evaluate(result.best, result.best_params, StudyPlant::kMujoco);
     result.verified = true;
     result.flights += 2LL * m;
   }
@@ -414,7 +520,8 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
 
 std::string GainsFileText(const TuneSpec& spec, const TuneResult& result) {
   std::ostringstream os;
-  os << "# " << ToString(spec.law) << " gains tuned by `quadsim tune " << spec.file
+  os << "# " << TuneLawName(spec) << (spec.law_library ? " parameters" : " gains")
+     << " tuned by `quadsim tune " << spec.file
      << "` (particle swarm optimisation, thesis 4.3).\n";
   os << "# PSO: swarm " << spec.pso.swarm_size << ", iterations " << spec.pso.iterations
      << ", seed " << spec.pso.seed << ", w " << spec.pso.inertia << ", c1 "
@@ -433,6 +540,13 @@ std::string GainsFileText(const TuneSpec& spec, const TuneResult& result) {
   if (result.verified) {
     os << "# On the MuJoCo plant: start J = " << Num(result.start_verify.cost)
        << ", these gains J = " << Num(result.best_verify.cost) << ".\n";
+  }
+  if (spec.law_library) {
+    // The scenario key that flies them.
+    os << "# For a scenario: controller: {plugin: LIB, params: {...}} with these values.\n";
+    os << "controller:\n  plugin: '" << spec.law_library->path() << "'\n  params:\n";
+    for (const auto& [k, v] : result.best_params) os << "    " << k << ": " << Num(v) << "\n";
+    return os.str();
   }
   const std::map<std::string, std::string> params = result.best.ToParamMap();
   os << "controller: " << ToString(spec.law) << "\n";
@@ -532,7 +646,12 @@ std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec
 
   nlohmann::json j;
   j["file"] = spec.file;
-  j["controller"] = ToString(spec.law);
+  j["controller"] = TuneLawName(spec);
+  if (spec.law_library) {
+    j["controller_plugin"] = {{"library", spec.law_library->path()},
+                              {"start", spec.law_start},
+                              {"best", result.best_params}};
+  }
   j["plant"] = ToString(spec.plant);
   j["objective"] = {{"index", ToString(spec.performance)},
                     {"channel_weights", spec.channel_weights},
@@ -548,7 +667,7 @@ std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec
     j["tuned"].push_back({{"name", spec.names[i]},
                           {"lower", spec.pso.lower[i]},
                           {"upper", spec.pso.upper[i]},
-                          {"start", spec.start.ToVector()[spec.index[i]]},
+                          {"start", StartPoint(spec)[i]},
                           {"best", result.pso.best[i]}});
   }
   j["start_gains_file"] = spec.start_file;

@@ -19,6 +19,8 @@
 
 #include <array>
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,7 +52,12 @@ struct TuneSpec {
   // a factor (1 + init_spread) of each start gain; zero start gains uniform in [0, init_spread]).
   std::string init = "random";
   double init_spread = 1.0;
-  std::vector<std::string> names;  // tuned gains (Gains::Names() order subset)
+  // A loaded law (`controller: {plugin: LIB.so, params: {...}}`, controller/abi/): the tune
+  // searches its declared parameters, within its declared bounds; `start` is then unused and
+  // law_start holds every declared parameter at its start value (the params, else default).
+  std::shared_ptr<const LawLibrary> law_library;
+  std::map<std::string, double> law_start;
+  std::vector<std::string> names;  // tuned gains (Gains::Names() order subset) or law params
   std::vector<int> index;          // their positions in Gains::ToVector()
   PsoConfig pso;                   // bounds per tuned gain, swarm, iterations, seed...
   StudyPlant plant = StudyPlant::kAnalytic;
@@ -69,6 +76,14 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
 // The gains of a position of the search space (start gains with the tuned entries replaced).
 Gains GainsAt(const TuneSpec& spec, const Eigen::VectorXd& x);
 
+// A loaded law's parameters at a position of the search space (law_start with the tuned
+// entries replaced).
+std::map<std::string, double> LawParamsAt(const TuneSpec& spec, const Eigen::VectorXd& x);
+// The start position (the start value of every tuned gain or parameter).
+Eigen::VectorXd StartPoint(const TuneSpec& spec);
+// "bsmc" | "smc" | "bsc" or the loaded law's name.
+std::string TuneLawName(const TuneSpec& spec);
+
 // Cost of one flight (see the file comment).
 double FlightCost(const TuneSpec& spec, const Flight& f);
 
@@ -81,6 +96,9 @@ struct TuneEvaluation {
 // J(g) of one gain set, flights on `threads` threads, on `plant`.
 TuneEvaluation EvaluateGains(const TuneSpec& spec, const Gains& gains, StudyPlant plant,
                              int threads);
+// J of one parameter set of the loaded law (spec.law_library).
+TuneEvaluation EvaluateLawParams(const TuneSpec& spec, const std::map<std::string, double>& params,
+                                 StudyPlant plant, int threads);
 
 struct TuneProgress {
   int iteration = 0;    // 0 = initial swarm, then 1..iterations
@@ -93,7 +111,8 @@ struct TuneProgress {
 
 struct TuneResult {
   PsoResult pso;
-  Gains best;
+  Gains best;                                     // built-in laws
+  std::map<std::string, double> best_params;      // a loaded law: every declared parameter
   TuneEvaluation start_eval, best_eval;           // on spec.plant
   bool verified = false;
   TuneEvaluation start_verify, best_verify;       // on MuJoCo when spec.verify

@@ -20,12 +20,16 @@ struct ControlOutput {
   Eigen::Vector3d euler_des = Eigen::Vector3d::Zero();   // rad, phi_des, theta_des, psi_des
   Eigen::Vector3d sliding = Eigen::Vector3d::Zero();     // delta_x, delta_y, delta_z (diagnostics)
   Eigen::Vector3d sliding_att = Eigen::Vector3d::Zero(); // delta_phi, delta_theta, delta_psi
+  // A law may command the rotors instead of the wrench (controller/abi/quadsim_law.h): then
+  // `squares` holds Omega_i^2 [rad^2/s^2] and thrust/torque are ignored by the flight loop.
+  bool rotors = false;
+  Eigen::Vector4d squares = Eigen::Vector4d::Zero();
 };
 
 class Controller {
  public:
   virtual ~Controller() = default;
-  // "bsmc", "smc" or "bsc".
+  // "bsmc", "smc" or "bsc" (or a loaded law's name).
   virtual std::string Name() const = 0;
   // Clears internal state (differentiators) for a new flight.
   virtual void Reset() = 0;
@@ -38,6 +42,9 @@ class Controller {
   // the state at the start of the step that begins at time t.
   virtual void CommitStep(double t, const State& x, const Reference& r,
                           const Eigen::Vector4d& omega) = 0;
+  // True (and *reason, naming the law) once the law failed in a way that must end the flight
+  // with status "error", e.g. a loaded library returned a non-finite command. Reset clears it.
+  virtual bool Fault(std::string* /*reason*/) const { return false; }
 };
 
 }  // namespace quadsim

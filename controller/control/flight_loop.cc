@@ -11,12 +11,13 @@ FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
                        std::unique_ptr<Trajectory> trajectory, const Airframe& airframe,
                        const ActuationConfig& actuation)
     : controller_(std::move(controller)), trajectory_(std::move(trajectory)), airframe_(airframe),
-      actuation_(actuation), allocation_(airframe.Allocation()) {}
+      actuation_(actuation), allocation_(airframe.Allocation()), mixer_(airframe.Mixer()) {}
 
 std::unique_ptr<FlightLoop> FlightLoop::Create(const FlightLoopConfig& config,
                                                std::string* error) {
   std::unique_ptr<Controller> controller =
-      MakeController(config.gains, config.airframe, error);
+      config.law ? config.law->MakeController(config.airframe, config.law_params, error)
+                 : MakeController(config.gains, config.airframe, error);
   if (!controller) return nullptr;
   std::unique_ptr<Trajectory> trajectory =
       MakeTrajectory(config.trajectory, config.trajectory_params, error);
@@ -35,6 +36,7 @@ ActuatorCommand FlightLoop::Compute(double t, const State& x, const Eigen::Vecto
                                     FlightLog* log) const {
   const Reference ref = trajectory_->At(t);
   const ControlOutput out = controller_->Compute(t, x, ref, omega);
+  if (out.rotors) return ComputeRotors(t, ref, out, omega, log);
   // the controller never returns non-finite values; guard anyway (never NaN to the plant)
   const double thrust = std::isfinite(out.thrust) ? out.thrust : 0.0;
   const Eigen::Vector3d torque = out.torque.allFinite() ? out.torque : Eigen::Vector3d::Zero();
@@ -59,6 +61,40 @@ ActuatorCommand FlightLoop::Compute(double t, const State& x, const Eigen::Vecto
     log->euler_des = out.euler_des;
     log->thrust = thrust;
     log->torque = torque;
+    log->squares = squares;
+    log->omega_des = feasible.cwiseSqrt();
+    log->u = cmd.u;
+    log->valid = out.valid;
+    log->sliding = out.sliding;
+    log->sliding_att = out.sliding_att;
+  }
+  return cmd;
+}
+
+// A law that commands the rotors (ControlOutput::rotors): ideal u_i = s_i as given; bldc: the
+// speed loop towards sqrt of s_i clipped to [0, omega_max^2]. The logged wrench is M s.
+ActuatorCommand FlightLoop::ComputeRotors(double t, const Reference& ref, const ControlOutput& out,
+                                          const Eigen::Vector4d& omega, FlightLog* log) const {
+  const Eigen::Vector4d squares = out.squares.allFinite() ? out.squares : Eigen::Vector4d::Zero();
+  const Eigen::Vector4d feasible =
+      squares.cwiseMax(0.0).cwiseMin(airframe_.omega_max * airframe_.omega_max);
+  ActuatorCommand cmd;
+  if (actuation_.mode == ActuationMode::kIdeal) {
+    cmd.u = squares;
+  } else {
+    const Eigen::Vector4d omega_des = feasible.cwiseSqrt();
+    for (int i = 0; i < 4; ++i) {
+      const double w = std::isfinite(omega[i]) ? omega[i] : 0.0;
+      cmd.u[i] = MotorVoltage(airframe_, actuation_.k_omega, omega_des[i], w);
+    }
+  }
+  if (log != nullptr) {
+    const Eigen::Vector4d wrench = mixer_ * squares;
+    log->t = t;
+    log->ref = ref;
+    log->euler_des = out.euler_des;
+    log->thrust = wrench[0];
+    log->torque = wrench.tail<3>();
     log->squares = squares;
     log->omega_des = feasible.cwiseSqrt();
     log->u = cmd.u;

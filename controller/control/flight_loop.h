@@ -27,6 +27,7 @@
 
 #include <Eigen/Dense>
 
+#include "controller/abi/law_library.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/vehicle/allocation.h"
 #include "controller/vehicle/actuator.h"
@@ -68,6 +69,10 @@ struct FlightLoopConfig {
   // The control law and its gains and options (controller/control/gains.h), typed; Create
   // validates them. Default: BSMC with the thesis Table 5-2 gains.
   Gains gains;
+  // A law loaded through the C ABI (controller/abi/law_library.h) flies instead of `gains`'s
+  // when set, with these parameters (undeclared or out of bounds: Create refuses).
+  std::shared_ptr<const LawLibrary> law;
+  std::map<std::string, double> law_params;
   std::string trajectory = "setpoint";  // setpoint | circle | eight | helix | waypoints
   ParamMap trajectory_params;           // see controller/trajectory/trajectories.h
   // The airframe the CONTROLLER believes (mass told, inertia, K_T, ...). The plant may differ.
@@ -107,11 +112,15 @@ class FlightLoop {
   const ActuationConfig& actuation() const { return actuation_; }
 
  private:
+  ActuatorCommand ComputeRotors(double t, const Reference& ref, const ControlOutput& out,
+                                const Eigen::Vector4d& omega, FlightLog* log) const;
+
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Trajectory> trajectory_;
   Airframe airframe_;
   ActuationConfig actuation_;
   Eigen::Matrix4d allocation_;  // airframe_.Allocation(), inverted once (3.39)
+  Eigen::Matrix4d mixer_;       // airframe_.Mixer(), for the wrench of a rotor-commanding law
 };
 
 }  // namespace quadsim

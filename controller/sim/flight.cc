@@ -64,6 +64,10 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
       plant->Step(t, spec.dt, &stages);
       if (stages.stages() == 0) throw std::runtime_error("the plant never called the controller");
       ++out.steps;
+      if (plant_status == FlightStatus::kOk && loop->controller().Fault(&plant_reason)) {
+        plant_status = FlightStatus::kDiverged;  // a loaded law's command: a result, no crash
+        plant_time = t;
+      }
     } else {
       loop->Compute(t, sample.x, sample.omega, &sample.log);
     }

@@ -1,0 +1,291 @@
+// Control laws through the C ABI (controller/abi/quadsim_law.h, issue 13): the super-twisting
+// example from its shared library flies bit for bit as the same code linked in; it flies the
+// circle and the set point, and chatters less than BSMC under a sampled controller; every
+// broken library (tests/apps/laws/bad_law.cc) is refused with exit 2 and a message naming the
+// library and the symbol or key, or, failing mid-flight, ends the flight as a result; tune,
+// sweep and compare take a loaded law.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/io/scenario.h"
+#include "apps/run/runner.h"
+#include "apps/study/studies.h"
+#include "apps/study/study_compare.h"
+#include "apps/study/study_tune.h"
+#include "controller/abi/law_library.h"
+#include "controller/abi/quadsim_law.h"
+#include "tests/apps/test_util.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::Q;
+using testing_util::Quadsim;
+using testing_util::Result;
+using testing_util::TempDir;
+
+const std::string kSource = QUADSIM_SOURCE_DIR;
+const std::string kSta = QUADSIM_STA_LIBRARY;
+std::string Bad(const std::string& kind) {
+  return std::string(QUADSIM_BAD_LAW_DIR) + "/libbad_law_" + kind + ".so";
+}
+
+// The example law's functions as linked into this program (libquadsim_sta_static.a).
+std::shared_ptr<const LawLibrary> LinkedSta() {
+  LawFunctions f;
+  f.abi_version = &quadsim_law_abi_version;
+  f.name = &quadsim_law_name;
+  f.params = &quadsim_law_params;
+  f.create = &quadsim_law_create;
+  f.reset = &quadsim_law_reset;
+  f.commit = &quadsim_law_commit;
+  f.compute = &quadsim_law_compute;
+  f.destroy = &quadsim_law_destroy;
+  std::string error;
+  auto lib = LawLibrary::FromFunctions(f, "linked", &error);
+  EXPECT_TRUE(lib) << error;
+  return lib;
+}
+
+// The shipped scenario `file` flown by the example law (from its library).
+Scenario StaScenario(const std::string& file, std::vector<std::string> overrides = {}) {
+  overrides.insert(overrides.begin(), {"controller={plugin: '" + kSta + "'}", "switching=~",
+                                       "video.enabled=false", "figures.enabled=false"});
+  return LoadScenario(kSource + "/apps/scenarios/" + file, overrides);
+}
+
+TEST(OwnLaw, LoadedLibraryFliesBitForBitAsTheLinkedCode) {
+  Scenario loaded = StaScenario("circle.yaml", {"duration=5"});
+  ASSERT_TRUE(loaded.law);
+  EXPECT_EQ(loaded.controller, "sta");
+  Scenario linked = loaded;
+  linked.law = LinkedSta();
+  ASSERT_NE(linked.law.get(), loaded.law.get());
+  // MuJoCo plant, every logged column of every step.
+  const RunResult a = RunScenario(loaded), b = RunScenario(linked);
+  ASSERT_EQ(a.status, FlightStatus::kOk) << a.error;
+  ASSERT_EQ(a.timeseries.data.size(), b.timeseries.data.size());
+  ASSERT_GT(a.timeseries.rows(), 4000u);
+  EXPECT_EQ(0, std::memcmp(a.timeseries.data.data(), b.timeseries.data.data(),
+                           a.timeseries.data.size() * sizeof(double)));
+  // The analytic plant with a held controller.
+  FlyOptions o;
+  o.plant = StudyPlant::kAnalytic;
+  o.zero_order_hold = true;
+  const Flight fa = Fly(loaded, o), fb = Fly(linked, o);
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(fa.iae[c], fb.iae[c]) << c;
+  EXPECT_EQ(fa.chattering, fb.chattering);
+}
+
+// Tolerances: the thesis's own BSMC ends the circle within about 0.03 m and holds the set
+// point to well under 1 cm (docs/reproduction.md); a working second-order sliding mode must do
+// at least as well as 0.05 m (circle) and 0.01 m (set point) over the last 20 % of the run.
+TEST(OwnLaw, SuperTwistingFliesTheCircleAndTheSetPoint) {
+  FlyOptions o;  // MuJoCo plant, controller at every RK4 stage
+  const Flight circle = Fly(StaScenario("circle.yaml"), o);
+  EXPECT_EQ(circle.status, FlightStatus::kOk) << circle.status_reason;
+  EXPECT_LT(circle.final_error, 0.05);
+  const Flight setpoint = Fly(StaScenario("setpoint.yaml"), o);
+  EXPECT_EQ(setpoint.status, FlightStatus::kOk) << setpoint.status_reason;
+  EXPECT_LT(setpoint.final_error, 0.01);
+}
+
+// Under a zero-order hold at 1 kHz BSMC's sign() attitude switching shows step by step; the
+// super-twisting law's control is continuous (its switching acts through an integral), so its
+// torque chattering index must be lower. No tolerance: a strict comparison of the two indices.
+TEST(OwnLaw, SuperTwistingChattersLessThanBsmcUnderAHeldController) {
+  FlyOptions o;
+  o.plant = StudyPlant::kAnalytic;
+  o.zero_order_hold = true;
+  const Flight sta = Fly(StaScenario("circle.yaml"), o);
+  const Flight bsmc = Fly(
+      LoadScenario(kSource + "/apps/scenarios/circle.yaml",
+                   {"video.enabled=false", "figures.enabled=false"}),
+      o);
+  ASSERT_EQ(sta.status, FlightStatus::kOk);
+  ASSERT_EQ(bsmc.status, FlightStatus::kOk);
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_LT(sta.chattering[k], bsmc.chattering[k]) << "torque " << k;
+  }
+}
+
+// A law that commands the four rotors (ControlOutput::rotors): equal rotors at the hover
+// square plus a PD on height lift it to the set point's 4 m (no attitude error to correct, so
+// equal rotors suffice). 0.05 m: the PD (4, 3 1/s) settles within 5 s and the run lasts 8 s.
+TEST(OwnLaw, ARotorCommandingLawFliesTheHeight) {
+  TempDir tmp("quadsim_own_law");
+  const std::string scn = tmp.Write(
+      "rotors.yaml", "controller: {plugin: '" + Bad("rotors") +
+                         "'}\ntrajectory: {type: setpoint, x: 0, y: 0, z: 4}\nduration: 8\n"
+                         "initial: {euler: [0, 0, 0]}\nvideo: {enabled: false}\n");
+  const RunResult r = RunScenario(LoadScenario(scn));
+  ASSERT_EQ(r.status, FlightStatus::kOk) << r.error;
+  const std::vector<double> z = r.timeseries.Column("z");
+  ASSERT_FALSE(z.empty());
+  EXPECT_NEAR(z.back(), 4.0, 0.05);
+}
+
+// ---- bad libraries: exit 2, the message naming the file, the key, the library and the symbol
+
+struct BadCase {
+  const char* name;
+  std::string controller;  // the scenario's controller value
+  std::string extra;       // more scenario lines
+  const char* key;         // the key the message names
+  std::string also;        // what else it must name
+  const char* where;       // ":LINE:" or "" (refused before the flight: no line known)
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.name; }
+
+std::vector<BadCase> BadCases() {
+  auto lib = [](const std::string& path) { return "{plugin: '" + path + "'}"; };
+  return {
+      {"missing_library", "{plugin: nosuch/liblaw.so}", "", "controller.plugin", "liblaw.so",
+       ":2:"},
+      {"not_a_library", lib("notlib.so"), "", "controller.plugin", "cannot load", ":2:"},
+      {"wrong_version", lib(Bad("version")), "", "controller.plugin", "quadsim_law_abi_version",
+       ":2:"},
+      {"missing_symbol", lib(Bad("symbol")), "", "controller.plugin", "'quadsim_law_commit'",
+       ":2:"},
+      {"bad_declaration", lib(Bad("params")), "", "controller.plugin", "quadsim_law_params",
+       ":2:"},
+      {"unknown_param", "{plugin: '" + Bad("nan_later") + "', params: {nosuch: 1}}", "",
+       "controller.params.nosuch", "not a parameter", ":2:"},
+      {"param_out_of_bounds", "{plugin: '" + Bad("nan_later") + "', params: {gain: 11}}", "",
+       "controller.params.gain", "outside the bounds [0, 10]", ":2:"},
+      {"param_not_a_number", "{plugin: '" + Bad("nan_later") + "', params: {gain: fast}}", "",
+       "controller.params.gain", "", ":2:"},
+      {"plugin_missing", "{params: {gain: 1}}", "", "controller.plugin", "required", ":2:"},
+      {"gains_with_plugin", lib(Bad("nan_later")), "gains_override: {c_x: 1}\n",
+       "gains_override", "controller.params", ":4:"},
+      {"create_refuses", lib(Bad("create")), "", "controller", "quadsim_law_create", ""},
+      {"nan_at_start", lib(Bad("nan_start")), "", "controller.plugin",
+       "quadsim_law_compute returned a non-finite wrench", ""},
+  };
+}
+
+class BadLibrary : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadLibrary, IsRefusedWithExit2) {
+  const BadCase& c = GetParam();
+  TempDir tmp("quadsim_own_law");
+  tmp.Write("notlib.so", "not an ELF file\n");
+  tmp.Write("bad.yaml", "duration: 0.2\ncontroller: " + c.controller +
+                            "\nvideo: {enabled: false}\n" + c.extra);
+  const Result r = Quadsim("run bad.yaml --quiet --out out", tmp.path());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml" + std::string(c.where)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("key '" + std::string(c.key) + "'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(c.also), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.Path("out/metrics.json")));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadLibrary, ::testing::ValuesIn(BadCases()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// A non-finite command mid-flight is a result: the flight ends "diverged" at that time, the
+// reason naming the library and the symbol, and the outputs are written (exit 0).
+TEST(OwnLaw, NonFiniteCommandMidFlightEndsTheFlight) {
+  TempDir tmp("quadsim_own_law");
+  tmp.Write("nan.yaml", "duration: 1\ncontroller: {plugin: '" + Bad("nan_later") +
+                            "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+  const Result r = Quadsim("run nan.yaml --quiet --out out", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(tmp.Path("out/metrics.json"));
+  const nlohmann::json m = nlohmann::json::parse(in);
+  EXPECT_EQ(m["status"], "diverged");
+  // the step starting at 0.049 s reaches t = 0.05 s at its last RK4 stage: it is the step
+  // whose command failed, and the status time is its start
+  EXPECT_NEAR(m["status_time"].get<double>(), 0.049, 1e-9);
+  const std::string reason = m["status_reason"];
+  EXPECT_NE(reason.find("libbad_law_nan_later.so"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("quadsim_law_compute"), std::string::npos) << reason;
+  EXPECT_EQ(m["controller"], "bad");
+}
+
+// ---- studies
+
+const char* kTune =
+    "controller: {plugin: '%s'}\ntune: [k1_z, k2_z]\npso: {swarm: 4, iterations: 2, seed: 3}\n"
+    "verify: false\nduration: 3\nscenarios:\n  - {file: '%s'}\n";
+
+std::string TuneText(const std::string& lib) {
+  char buf[2048];
+  std::snprintf(buf, sizeof buf, kTune, lib.c_str(),
+                (kSource + "/apps/scenarios/setpoint.yaml").c_str());
+  return buf;
+}
+
+TEST(OwnLaw, TuneSearchesTheDeclaredParametersIdenticallyOnOneAndTwoThreads) {
+  const TuneSpec spec = ParseTuneSpec(TuneText(kSta), "tune.yaml", ".");
+  ASSERT_TRUE(spec.law_library);
+  EXPECT_EQ(spec.names, (std::vector<std::string>{"k1_z", "k2_z"}));
+  // the declared bounds (apps/laws/super_twisting/sta_law.cc)
+  EXPECT_EQ(spec.pso.lower[0], 0.0);
+  EXPECT_EQ(spec.pso.upper[0], 100.0);
+  const TuneResult one = RunTune(spec, 1), two = RunTune(spec, 2);
+  EXPECT_EQ(one.pso.best, two.pso.best);
+  EXPECT_EQ(one.best_eval.cost, two.best_eval.cost);
+  EXPECT_EQ(one.best_params, two.best_params);
+  EXPECT_LE(one.best_eval.cost, one.start_eval.cost);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GE(one.pso.best[i], 0.0);
+    EXPECT_LE(one.pso.best[i], 100.0);
+  }
+  EXPECT_NE(GainsFileText(spec, one).find("plugin: '" + kSta + "'"), std::string::npos);
+}
+
+TEST(OwnLaw, TuneRefusesAParameterTheLawDoesNotDeclare) {
+  std::string text = TuneText(kSta);
+  text.replace(text.find("k2_z"), 4, "c_x");
+  try {
+    ParseTuneSpec(text, "tune.yaml", ".");
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("tune.yaml:2:"), std::string::npos) << m;
+    EXPECT_NE(m.find("'c_x' is not a parameter of sta"), std::string::npos) << m;
+  }
+}
+
+TEST(OwnLaw, CompareAndSweepFlyALoadedLaw) {
+  TempDir tmp("quadsim_own_law");
+  Result r = Quadsim("compare --plant analytic --duration 2 --heavy-mass 0 --quiet --threads 2"
+                     " --out out --law " + Q(kSta + ",k1_z=4.5"),
+                     tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(tmp.Path("out/compare.csv"));
+  std::stringstream csv;
+  csv << in.rdbuf();
+  EXPECT_NE(csv.str().find("\nSTA,sta,1.5,analytic,every RK4 stage,"), std::string::npos)
+      << csv.str();
+  EXPECT_NE(csv.str().find("\nSTA (hold),sta,1.5,analytic,zero-order hold,"), std::string::npos);
+  r = Quadsim("compare --law " + Q(kSta + ",nosuch=1") + " --out out2", tmp.path());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("key '--law'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'nosuch' is not a parameter"), std::string::npos) << r.output;
+
+  tmp.Write("base.yaml", "duration: 1\ncontroller: {plugin: '" + kSta +
+                             "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+  tmp.Write("sweep.yaml", "base: base.yaml\nplant: analytic\nfigures: false\n"
+                          "grid: {mass: [1.5, 2]}\n");
+  r = Quadsim("sweep sweep.yaml --quiet --out sw", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream runs(tmp.Path("sw/runs.csv"));
+  std::stringstream rs;
+  rs << runs.rdbuf();
+  EXPECT_NE(rs.str().find(",sta,"), std::string::npos) << rs.str();
+}
+
+}  // namespace
+}  // namespace quadsim
