@@ -331,17 +331,22 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
     rows.insert(rows.end(), trace.last().begin(), trace.last().end());
   }
   const std::size_t n_rows = rows.size() / m;
-  const std::string data = TempName((fs::path(dir) / "figures.dat").string());
-  {
-    std::ofstream out(data);
-    if (!out) throw OutputError(data + ": cannot create the figure data");
+  // gnuplot's cost grows with the points it draws, and a 1200 px wide panel shows no more than
+  // its pixels: the time plots get each column's minimum and maximum over bins of rows (at most
+  // kBins bins, two points each: at the bin's first time its minimum, at its last time its
+  // maximum), which draws the same band as every row would, chattering included; up to
+  // 2 * kBins rows they get every row. The 3D path, a smooth curve, gets at most kPathRows rows.
+  constexpr std::size_t kBins = 1500, kPathRows = 2000;
+  auto write_rows = [&](const std::string& path, const std::vector<double>& v) {
+    std::ofstream out(path);
+    if (!out) throw OutputError(path + ": cannot create the figure data");
     std::string buf;
-    for (std::size_t r = 0; r < n_rows; ++r) {
+    for (std::size_t r = 0; r * m < v.size(); ++r) {
       for (std::size_t c = 0; c < m; ++c) {
         if (c) buf += ' ';
-        const double v = rows[r * m + c];
-        if (std::isfinite(v)) {
-          AppendNumber(&buf, v);
+        const double x = v[r * m + c];
+        if (std::isfinite(x)) {
+          AppendNumber(&buf, x);
         } else {
           buf += "NaN";
         }
@@ -349,7 +354,52 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
       buf += '\n';
     }
     out << buf;
-    if (!out) throw OutputError(data + ": cannot write the figure data");
+    if (!out) throw OutputError(path + ": cannot write the figure data");
+  };
+  std::vector<double> envelope;
+  if (n_rows <= 2 * kBins) {
+    envelope = rows;
+  } else {
+    const std::size_t bin = (n_rows + kBins - 1) / kBins;
+    envelope.reserve(2 * (n_rows / bin + 1) * m);
+    for (std::size_t b0 = 0; b0 < n_rows; b0 += bin) {
+      const std::size_t b1 = std::min(n_rows, b0 + bin);
+      const std::size_t lo = envelope.size();
+      envelope.resize(lo + 2 * m, NAN);
+      double* mn = &envelope[lo];
+      double* mx = &envelope[lo + m];
+      mn[0] = rows[b0 * m];
+      mx[0] = rows[(b1 - 1) * m];
+      for (std::size_t r = b0; r < b1; ++r) {
+        for (std::size_t c = 1; c < m; ++c) {
+          const double x = rows[r * m + c];
+          if (!std::isfinite(x)) continue;
+          if (!(x >= mn[c])) mn[c] = x;
+          if (!(x <= mx[c])) mx[c] = x;
+        }
+      }
+    }
+  }
+  std::vector<double> path_rows;
+  {
+    const std::size_t step = std::max<std::size_t>(1, (n_rows + kPathRows - 1) / kPathRows);
+    for (std::size_t r = 0; r < n_rows; r += step) {
+      path_rows.insert(path_rows.end(), rows.begin() + r * m, rows.begin() + (r + 1) * m);
+    }
+    if ((n_rows - 1) % step != 0) {
+      path_rows.insert(path_rows.end(), rows.end() - m, rows.end());
+    }
+  }
+  const std::string data = TempName((fs::path(dir) / "figures.dat").string());
+  const std::string path_data = TempName((fs::path(dir) / "path3d.dat").string());
+  try {
+    write_rows(data, envelope);
+    write_rows(path_data, path_rows);
+  } catch (...) {
+    std::remove(data.c_str());
+  std::remove(path_data.c_str());
+    std::remove(path_data.c_str());
+    throw;
   }
   auto index = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
@@ -503,9 +553,9 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
        << "set xlabel 'X [m]' offset 0,-1\nset ylabel 'Y [m]' offset 1,-1\n"
        << "set zlabel 'Z [m]' rotate parallel\n"
        << "set view 60,35,1.15\nset view equal xy\nset ticslevel 0\n"
-       << "splot " << Quote(data) << " using " << col("x_des") << ":" << col("y_des") << ":"
+       << "splot " << Quote(path_data) << " using " << col("x_des") << ":" << col("y_des") << ":"
        << col("z_des") << " with lines " << kDesired << " title 'reference', "
-       << Quote(data) << " using " << col("x") << ":" << col("y") << ":" << col("z")
+       << Quote(path_data) << " using " << col("x") << ":" << col("y") << ":" << col("z")
        << " with lines " << kActual << " title 'flown', "
        << "'-' using 1:2:3 with points pt 7 ps 1.8 lc rgb '#1a9850' title 'start', "
        << "'-' using 1:2:3 with points pt 9 ps 2.2 lc rgb '#1b63c6' title 'reference at end', "
@@ -552,6 +602,7 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
   }
   for (const std::string& path : script_paths) std::remove(path.c_str());
   std::remove(data.c_str());
+  std::remove(path_data.c_str());
   if (!ok) {
     for (const auto& [tmp, final_path] : renames) std::remove(tmp.c_str());
     throw OutputError(dir + ": gnuplot failed (is gnuplot-nox installed?)");
