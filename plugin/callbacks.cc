@@ -11,6 +11,7 @@
 #include <cstring>
 #include <mutex>
 
+#include "plugin/quad_model.h"
 #include "plugin/rotor_params.h"
 
 namespace quadsim {
@@ -65,6 +66,37 @@ mjtNum ActBias(const mjModel* m, const mjData* d, int id) {
   return p[kBiasKt] * d->ctrl[id];
 }
 
+// Aerodynamics (controller/aero/aero.h) at the subtree COM: the same function as the analytic
+// plant's, fed with the MuJoCo state (COM velocity from the free joint's origin velocity and
+// body rates) and the rotor speeds and thrusts the actuators apply.
+void ApplyAero(const mjModel* m, mjData* d, const RunContext& ctx, const mjtNum* g, bool bldc,
+               int body, int dof) {
+  const QuadModel& q = *ctx.quad;
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> r_wb(d->xmat + 9 * body);
+  const Eigen::Matrix3d r = r_wb;
+  const Eigen::Vector3d w_B(d->qvel[dof], d->qvel[dof + 1], d->qvel[dof + 2]);
+  const Eigen::Vector3d v_origin(d->qvel[dof - 3], d->qvel[dof - 2], d->qvel[dof - 1]);
+  const Eigen::Vector3d v_com = v_origin + r * w_B.cross(q.com_B());
+  const mjtNum* com = d->subtree_com + 3 * body;
+  const Eigen::Vector3d p_com(com[0], com[1], com[2]);
+  std::array<Eigen::Vector3d, 4> rotor_B;
+  Eigen::Vector4d omega, thrust;
+  for (int k = 0; k < 4; ++k) {
+    const int a = static_cast<int>(g[kGainAct0 + k]);
+    const int i = static_cast<int>(m->actuator_gainprm[a * mjNGAIN + kGainIndex]);
+    rotor_B[i] = q.airframe().rotors[i].p_B;
+    omega[i] = RotorSpeed(m, d, a, bldc);
+    const mjtNum kt = m->actuator_biasprm[a * mjNBIAS + kBiasKt];
+    thrust[i] = bldc ? kt * omega[i] * omega[i] : kt * d->ctrl[a];
+  }
+  const AeroWrench f = ctx.aero->Compute(d->time, p_com, v_com, r, w_B, rotor_B, omega, thrust);
+  const Eigen::Vector3d torque_W = r * f.torque_B;
+  mjtNum force[3] = {f.force_W.x(), f.force_W.y(), f.force_W.z()};
+  mjtNum torque[3] = {torque_W.x(), torque_W.y(), torque_W.z()};
+  mjtNum point[3] = {com[0], com[1], com[2]};
+  mj_applyFT(m, d, force, torque, point, body, d->qfrc_passive);
+}
+
 // mjcb_passive: rotor gyroscopic torque (sign corrected from (3.26)) on the free joint's (body-frame) angular dofs and
 // the wind force m*D at the subtree COM.
 void Passive(const mjModel* m, mjData* d) {
@@ -87,7 +119,9 @@ void Passive(const mjModel* m, mjData* d) {
   d->qfrc_passive[dof + 1] += -j_r * omega_r * p_rate;
 
   const RunContext* ctx = ContextOf(m, d);
-  if (ctx == nullptr || ctx->disturbance == nullptr) return;
+  if (ctx == nullptr) return;
+  if (ctx->aero != nullptr && ctx->quad != nullptr) ApplyAero(m, d, *ctx, g, bldc, body, dof);
+  if (ctx->disturbance == nullptr) return;
   const mjtNum* com = d->subtree_com + 3 * body;
   const Eigen::Vector3d accel =
       ctx->disturbance->Accel_W(d->time, Eigen::Vector3d(com[0], com[1], com[2]));

@@ -10,6 +10,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "controller/aero/aero.h"
 #include "controller/wind/wind.h"
 
 namespace quadsim {
@@ -34,6 +35,7 @@ class ControlHook {
 struct RunContext {
   const QuadModel* quad = nullptr;
   const Disturbance* disturbance = nullptr;  // may be null
+  const Aerodynamics* aero = nullptr;        // may be null (no aerodynamics: the thesis mode)
   ControlHook* hook = nullptr;               // may be null (open loop: ctrl set by caller)
 };
 

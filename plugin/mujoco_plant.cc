@@ -5,12 +5,14 @@
 
 namespace quadsim {
 
-MujocoPlant::MujocoPlant(const QuadModel* quad, const Disturbance* wind) : quad_(quad) {
+MujocoPlant::MujocoPlant(const QuadModel* quad, const Disturbance* wind, const Aerodynamics* aero)
+    : quad_(quad) {
   InstallCallbacks();
   d_ = mj_makeData(quad_->model());
   if (d_ == nullptr) throw ModelError(quad_->name() + ": mj_makeData failed");
   ctx_.quad = quad_;
   ctx_.disturbance = wind;
+  ctx_.aero = aero;
   ctx_.hook = this;
   AttachContext(d_, &ctx_);
 }

@@ -21,7 +21,7 @@ class MujocoPlant : public Plant, private ControlHook {
  public:
   // `quad` (the model as flown: mass, mode, integrator, timestep set) and `wind` (may be null)
   // must outlive the plant. Installs the callbacks. Throws ModelError if mjData cannot be made.
-  MujocoPlant(const QuadModel* quad, const Disturbance* wind);
+  MujocoPlant(const QuadModel* quad, const Disturbance* wind, const Aerodynamics* aero = nullptr);
   ~MujocoPlant() override;
   MujocoPlant(const MujocoPlant&) = delete;
   MujocoPlant& operator=(const MujocoPlant&) = delete;

@@ -118,11 +118,41 @@ void QuadModel::SetMode(ActuationMode mode) {
 void QuadModel::Refresh() {
   ReadStructure();
   Airframe af = ReadParameters();
+  const AeroParams aero = ReadAero();
   ReadComposite(&af);
   const std::string invalid = af.Validate();
   if (!invalid.empty()) throw ModelError(name_ + ": invalid airframe: " + invalid);
   airframe_ = af;
+  aero_ = aero;
   WriteParameters();
+}
+
+AeroParams QuadModel::ReadAero() const {
+  const mjModel* m = m_;
+  auto fail = [this](const std::string& what) { throw ModelError(name_ + ": " + what); };
+  AeroParams p;
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, "quadsim_drag_body");
+  if (id >= 0) {
+    if (m->numeric_size[id] != 3) fail("<numeric name=\"quadsim_drag_body\"> needs 3 values (x y z)");
+    for (int k = 0; k < 3; ++k) p.body_drag[k] = m->numeric_data[m->numeric_adr[id] + k];
+  }
+  p.rotor_drag = Numeric(m, "quadsim_drag_rotor", 0.0);
+  p.rotor_radius = Numeric(m, "quadsim_rotor_radius", 0.0);
+  auto nonneg = [&fail](const char* numeric, double v) {
+    if (!std::isfinite(v) || v < 0.0) {
+      std::ostringstream os;
+      os << "<numeric name=\"" << numeric << "\"> must be >= 0 (got " << v << ")";
+      fail(os.str());
+    }
+  };
+  for (int k = 0; k < 3; ++k) nonneg("quadsim_drag_body", p.body_drag[k]);
+  nonneg("quadsim_drag_rotor", p.rotor_drag);
+  nonneg("quadsim_rotor_radius", p.rotor_radius);
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] != 0 || m->geom_type[g] != mjGEOM_PLANE) continue;
+    p.floor_z = std::max(p.floor_z, static_cast<double>(m->geom_pos[3 * g + 2]));
+  }
+  return p;
 }
 
 void QuadModel::ReadStructure() {

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
 
+#include "controller/aero/aero.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/vehicle/actuator.h"
 #include "controller/vehicle/state.h"
@@ -58,6 +59,9 @@ class QuadModel {
   int qvel_adr() const { return qvel_adr_; }
   const std::array<int, 4>& actuator_ids() const { return actuator_ids_; }
   const std::array<int, 4>& site_ids() const { return site_ids_; }
+  // Aerodynamic coefficients from <custom><numeric> (models/README.md) and the floor height
+  // (the highest plane geom of the world body; none: no ground effect). All zero by default.
+  const AeroParams& aero_params() const { return aero_; }
 
  private:
   QuadModel() = default;
@@ -66,6 +70,7 @@ class QuadModel {
   void ReadStructure();                  // body, free joint, rotor actuators and sites
   Airframe ReadParameters() const;       // <custom><numeric> constants, mode, gravity
   void ReadComposite(Airframe* af);      // mass, COM, inertia, rotor positions about the COM
+  AeroParams ReadAero() const;           // aerodynamic numerics and the floor
   void WriteParameters();                // the callbacks' prm arrays (plugin/rotor_params.h)
 
   mjModel* m_ = nullptr;
@@ -77,6 +82,7 @@ class QuadModel {
   std::array<int, 4> act_adr_{{-1, -1, -1, -1}};
   std::array<double, 4> yaw_sign_{{1, -1, 1, -1}};  // sign of rotor i's yaw reaction (gear)
   Eigen::Vector3d com_B_ = Eigen::Vector3d::Zero();
+  AeroParams aero_;
   bool mode_overridden_ = false;
   ActuationMode mode_override_ = ActuationMode::kIdeal;
 };

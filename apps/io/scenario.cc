@@ -107,7 +107,8 @@ WindConfig ReadWind(InputReader& parent, unsigned long long seed) {
   YAML::Node n = parent.Get("wind");
   if (!n.IsDefined()) return w;
   InputReader r = parent.Sub(n, "wind");
-  w.type = r.Choice("type", "none", {"none", "constant", "gust", "steps", "dryden", "csv"});
+  w.type = r.Choice("type", "none",
+                    {"none", "constant", "gust", "steps", "gauss_markov", "dryden", "csv"});
   w.amplitude = r.Vec3("amplitude", w.amplitude);
   w.omega = r.Number("omega", w.omega, 0.0, 1e4);
   w.phase = r.Vec3("phase", w.phase);
@@ -138,6 +139,78 @@ WindConfig ReadWind(InputReader& parent, unsigned long long seed) {
   if (w.type == "csv" && w.csv_path.empty()) r.Fail("csv", n, "required for type csv");
   r.Finish();
   return w;
+}
+
+AirConfig ReadAir(InputReader& parent, unsigned long long seed, bool* enabled) {
+  AirConfig a;
+  a.seed = seed;
+  YAML::Node n = parent.Get("air");
+  *enabled = n.IsDefined();
+  if (!n.IsDefined()) return a;
+  InputReader r = parent.Sub(n, "air");
+  a.type = r.Choice("type", "none", {"none", "constant", "steps", "gust", "dryden", "csv"});
+  a.mean = r.Vec3("mean", a.mean);
+  YAML::Node steps = r.Get("steps");
+  if (steps.IsDefined()) {
+    if (!steps.IsSequence()) r.Fail("steps", steps, "expected a list of {t: s, value: [vx,vy,vz]}");
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      InputReader s = r.Sub(steps[i], "steps[" + std::to_string(i) + "]");
+      const double t = s.Number("t", 0.0, 0.0, 1e9);
+      if (!a.step_times.empty() && t <= a.step_times.back()) {
+        s.Fail("t", steps[i], "step times must increase");
+      }
+      a.step_times.push_back(t);
+      a.step_values.push_back(s.Vec3("value", Eigen::Vector3d::Zero()));
+      s.Finish();
+    }
+  }
+  a.amplitude = r.Vec3("amplitude", a.amplitude);
+  a.start = r.Number("start", a.start, 0.0, 1e9);
+  a.gust_duration = r.Number("duration", a.gust_duration, 0.0, 1e6, true);
+  // Dryden: explicit sigma and length, or the MIL-HDBK-1797 low-altitude forms at `altitude`
+  // for a wind of `w20` at 20 ft (each explicit vector wins over the derived one).
+  YAML::Node alt = r.Get("altitude");
+  if (alt.IsDefined()) {
+    const double h = r.Number("altitude", 3.0, 0.0, 1e4, true);
+    const double w20 = r.Number("w20", 0.0, 0.0, 100.0);
+    DrydenLowAltitude(h, w20, &a.sigma, &a.length);
+  }
+  a.sigma = r.Vec3("sigma", a.sigma);
+  for (int i = 0; i < 3; ++i) {
+    if (a.sigma[i] < 0) r.Fail("sigma", n["sigma"], "must be >= 0 (m/s)");
+  }
+  a.length = r.Vec3("length", a.length);
+  a.airspeed = r.Number("airspeed", a.airspeed, 0.0, 1e3);
+  a.sample_dt = r.Number("sample_dt", a.sample_dt, 0.0, 10.0, true);
+  a.seed = static_cast<unsigned long long>(
+      r.Integer("seed", static_cast<long long>(seed), 0, std::numeric_limits<long long>::max()));
+  a.csv_path = r.ExistingFile("csv");
+  if (a.type == "steps" && a.step_times.empty()) r.Fail("steps", n, "required for type steps");
+  if (a.type == "csv" && a.csv_path.empty()) r.Fail("csv", n, "required for type csv");
+  if (a.type == "dryden" && !alt.IsDefined() && !n["length"].IsDefined()) {
+    r.Fail("length", n, "type dryden needs length scales [L_u, L_v, L_w] (m) or altitude");
+  }
+  r.Finish();
+  return a;
+}
+
+// Builds the air field once to check it; a refusal names the key of the `air` map.
+void CheckAir(InputReader& parent, const AirConfig& a) {
+  std::string error;
+  if (a.Make(&error)) return;
+  const YAML::Node n = parent.node()["air"];
+  std::string key = "type", what = error;
+  if (error.rfind("air.", 0) == 0) {
+    const auto colon = error.find(": ");
+    if (colon != std::string::npos) {
+      key = error.substr(4, colon - 4);
+      what = error.substr(colon + 2);
+    }
+  }
+  if (!n.IsMap()) parent.Fail("air", n, what);
+  const YAML::Node v = n[key];
+  InputReader r = parent.Sub(n, "air");
+  r.Fail(key, v.IsDefined() ? v : n, what);
 }
 
 // Builds the wind model of `w` once to check it (a CSV is read, a turbulence table sized); a
@@ -299,6 +372,7 @@ Scenario ReadScenario(InputReader r) {
   s.seed = static_cast<unsigned long long>(
       r.Integer("seed", 1, 0, std::numeric_limits<long long>::max()));
   s.wind = ReadWind(r, s.seed);
+  s.air = ReadAir(r, s.seed, &s.air_enabled);
   {
     YAML::Node n = r.Get("actuation");
     const std::string a = r.Choice("actuation", "ideal", {"ideal", "bldc"});
@@ -314,6 +388,10 @@ Scenario ReadScenario(InputReader r) {
   }
   s.wind.duration = std::max(s.wind.duration, s.duration + 1.0);  // Dryden table covers the run
   CheckWind(r, s.wind);
+  if (s.air_enabled) {
+    s.air.duration = std::max(s.air.duration, s.duration + 1.0);  // the table covers the run
+    CheckAir(r, s.air);
+  }
   s.integrator = r.Choice("integrator", "rk4", {"rk4", "euler"});
   YAML::Node init = r.Get("initial");
   if (init.IsDefined()) {

@@ -23,6 +23,7 @@
 #include "controller/abi/law_library.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/control/gains.h"
+#include "controller/wind/air.h"
 #include "controller/wind/wind.h"
 
 namespace quadsim {
@@ -71,6 +72,10 @@ struct Scenario {
   // thesis's defaults.
   std::map<std::string, std::string> trajectory_params;
   WindConfig wind;
+  // `air`: moving air acting through aerodynamics (controller/aero/aero.h) with the model's
+  // coefficients. Absent (the thesis scenarios): no aerodynamics at all.
+  bool air_enabled = false;
+  AirConfig air;
   ActuationMode actuation = ActuationMode::kIdeal;
   double duration = 20.0;         // s
   double dt = 1e-3;               // s

@@ -111,6 +111,16 @@ std::unique_ptr<Disturbance> MakeWind(const Scenario& s) {
   return wind;
 }
 
+// The moving air of the scenario's `air` map (null when absent), and the aerodynamics it acts
+// through with the model's coefficients.
+std::unique_ptr<AirField> MakeAir(const Scenario& s) {
+  if (!s.air_enabled) return nullptr;
+  std::string error;
+  std::unique_ptr<AirField> air = s.air.Make(&error);
+  if (!air) throw ScenarioError(s.file + ": key 'air': " + error);
+  return air;
+}
+
 // The time series is written once, front to back; on first touch every 4 KiB page is a fault,
 // which on a virtual machine cost ~50 us each here (0.1 s for a 20 s flight at 1 kHz, as much as
 // a third of the flight). Transparent huge pages (when the kernel offers them on request) make
@@ -372,6 +382,7 @@ void ValidateScenario(const Scenario& s) {
   std::unique_ptr<QuadModel> quad = MakeModel(s);
   std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
   std::unique_ptr<Disturbance> wind = MakeWind(s);
+  std::unique_ptr<AirField> air = MakeAir(s);
 }
 
 std::vector<std::string> AirframeReport::Lines() const {
@@ -402,12 +413,15 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   std::unique_ptr<QuadModel> quad = MakeModel(s, /*headless=*/!video);
   std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, quad->airframe());
   std::unique_ptr<Disturbance> wind = MakeWind(s);
+  std::unique_ptr<AirField> air = MakeAir(s);
+  std::unique_ptr<Aerodynamics> aero;
+  if (air) aero = std::make_unique<Aerodynamics>(quad->aero_params(), air.get());
 
   RunResult r;
   r.timeseries.columns = TimeSeriesColumnNames();
   TakeMujocoWarnings();  // this run's warnings only (they are per thread)
   try {
-    MujocoPlant plant(quad.get(), wind.get());
+    MujocoPlant plant(quad.get(), wind.get(), aero.get());
     FlightSpec spec;
     spec.duration = s.duration;
     spec.dt = s.dt;

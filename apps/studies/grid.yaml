@@ -8,7 +8,7 @@ grid:
   mass: [1.5, 5, 10]
   wind:
     - none
-    - {label: dryden, type: dryden, sigma: [0.5, 0.5, 0.5], tau: 2}
+    - {label: gauss_markov, type: gauss_markov, sigma: [0.5, 0.5, 0.5], tau: 2}
   controller:
     - bsmc
     - {controller: smc, gains: ../gains/smc.yaml}

@@ -112,7 +112,21 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
     wind = s.wind.Make(&error);
     if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
   }
-  AnalyticFlightPlant plant(plant_af, wind.get());
+  std::unique_ptr<AirField> air;
+  std::unique_ptr<Aerodynamics> aero;
+  if (s.air_enabled) {
+    std::string error;
+    air = s.air.Make(&error);
+    if (!air) throw ScenarioError(s.file + ": key 'air': " + error);
+    AeroParams params;
+    try {
+      params = CachedModel(s.model)->aero_params();
+    } catch (const ModelError& e) {
+      throw ScenarioError(s.file + ": key 'model': " + e.what());
+    }
+    aero = std::make_unique<Aerodynamics>(params, air.get());
+  }
+  AnalyticFlightPlant plant(plant_af, wind.get(), aero.get());
   FlightSpec spec;
   spec.duration = s.duration;
   spec.dt = s.dt;

@@ -12,8 +12,9 @@ namespace quadsim {
 class AnalyticFlightPlant : public Plant {
  public:
   // `wind` may be null; it must outlive the plant.
-  explicit AnalyticFlightPlant(const Airframe& airframe, const Disturbance* wind = nullptr)
-      : plant_(airframe, wind) {}
+  explicit AnalyticFlightPlant(const Airframe& airframe, const Disturbance* wind = nullptr,
+                               const Aerodynamics* aero = nullptr)
+      : plant_(airframe, wind, aero) {}
 
   const Airframe& airframe() const override { return plant_.airframe(); }
   void Reset(const State& x, const Eigen::Vector4d& omega) override {

@@ -1,12 +1,14 @@
 #include "controller/vehicle/analytic_plant.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace quadsim {
 
-AnalyticPlant::AnalyticPlant(const Airframe& airframe, const Disturbance* disturbance)
-    : airframe_(airframe), disturbance_(disturbance) {}
+AnalyticPlant::AnalyticPlant(const Airframe& airframe, const Disturbance* disturbance,
+                             const Aerodynamics* aero)
+    : airframe_(airframe), disturbance_(disturbance), aero_(aero) {}
 
 Eigen::Vector4d AnalyticPlant::RotorSpeeds(const PlantState& x, const ActuatorCommand& cmd) const {
   if (airframe_.mode == ActuationMode::kBldc) return x.omega;
@@ -42,6 +44,16 @@ Vector16d AnalyticPlant::Derivative(double t, const PlantState& x, const Actuato
   const Eigen::Vector3d iw = a.inertia.cwiseProduct(w);
   const Eigen::Vector3d gyro(w.y() * omega_r * a.j_r, -w.x() * omega_r * a.j_r, 0.0);
   dx.segment<3>(6) = (tau - w.cross(iw) + gyro).cwiseQuotient(a.inertia);
+  if (aero_ != nullptr) {
+    // aerodynamics on the air-relative velocity (controller/aero/aero.h)
+    std::array<Eigen::Vector3d, 4> rotor_B;
+    for (int i = 0; i < 4; ++i) rotor_B[i] = a.rotors[i].p_B;
+    const AeroWrench f =
+        aero_->Compute(t, x.body.p_W, x.body.v_W, RotationFromEuler(x.body.euler), w, rotor_B,
+                       RotorSpeeds(x, cmd), a.k_t * RotorSquares(x, cmd));
+    dx.segment<3>(3) += f.force_W / a.mass;
+    dx.segment<3>(6) += f.torque_B.cwiseQuotient(a.inertia);
+  }
   // (3.17)
   dx.segment<3>(9) = EulerRateFromBodyRate(x.body.euler) * w;
   // (3.42) with speed limits [0, omega_max] (projected: the state stops at a bound)

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "controller/aero/aero.h"
 #include "controller/vehicle/actuator.h"
 #include "controller/vehicle/airframe.h"
 #include "controller/vehicle/state.h"
@@ -26,8 +27,10 @@ using Vector16d = Eigen::Matrix<double, 16, 1>;
 
 class AnalyticPlant {
  public:
-  // The disturbance may be null (no wind); it must outlive the plant.
-  explicit AnalyticPlant(const Airframe& airframe, const Disturbance* disturbance = nullptr);
+  // The disturbance may be null (no wind), and so may the aerodynamics (none: the thesis
+  // mode); both must outlive the plant.
+  explicit AnalyticPlant(const Airframe& airframe, const Disturbance* disturbance = nullptr,
+                         const Aerodynamics* aero = nullptr);
 
   // Rotor speeds [rad/s] and signed squares s_i [rad^2/s^2] that a command produces in the
   // current mode. In bldc mode the speeds are the state's; in ideal mode they follow u.
@@ -54,6 +57,7 @@ class AnalyticPlant {
 
   Airframe airframe_;
   const Disturbance* disturbance_;
+  const Aerodynamics* aero_;
 };
 
 }  // namespace quadsim

@@ -156,6 +156,11 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
     return std::make_unique<StepsWind>(step_times, step_values);
   }
   if (type == "dryden") {
+    return fail("wind.type: 'dryden' is no longer a disturbance type: the first-order random "
+                "acceleration it named is 'gauss_markov'; Dryden turbulence (gust velocities "
+                "acting through drag) is air: {type: dryden, ...}");
+  }
+  if (type == "gauss_markov") {
     if (!Finite(sigma) || (sigma.array() < 0.0).any()) {
       return fail("wind.sigma: must be finite and >= 0 (m/s^2)");
     }
@@ -190,7 +195,7 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
       x = a * x + b * sigma.cwiseProduct(w);
     }
     std::ostringstream os;
-    os << "dryden-like turbulence, mean " << Vec(amplitude) << " sigma " << Vec(sigma)
+    os << "Gauss-Markov random acceleration, mean " << Vec(amplitude) << " sigma " << Vec(sigma)
        << " m/s^2, tau " << tau << " s, seed " << seed;
     return std::make_unique<TableWind>(std::move(t), std::move(v), os.str());
   }
@@ -244,7 +249,7 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
     const std::string description = "csv " + csv_path + " (" + std::to_string(t.size()) + " rows)";
     return std::make_unique<TableWind>(std::move(t), std::move(v), description);
   }
-  return fail("wind.type: unknown '" + type + "' (none|constant|gust|steps|dryden|csv)");
+  return fail("wind.type: unknown '" + type + "' (none|constant|gust|steps|gauss_markov|csv)");
 }
 
 }  // namespace quadsim

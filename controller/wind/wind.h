@@ -31,7 +31,9 @@ constexpr std::size_t kMaxWindCsvBytes = std::size_t{256} << 20;  // 256 MB
 
 // Configuration of every shipped disturbance model; see WindConfig::Make.
 struct WindConfig {
-  std::string type = "none";  // none | constant | gust | steps | dryden | csv
+  // gauss_markov was called "dryden" before issue 12; it is not the Dryden spectra (those are
+  // gust velocities: controller/wind/air.h), and "dryden" is refused here with that message.
+  std::string type = "none";  // none | constant | gust | steps | gauss_markov | csv
   // constant: D = amplitude. gust (thesis, docs/reproduction.md): D_i = amplitude_i * sin(2*pi*f*t... see below)
   Eigen::Vector3d amplitude = Eigen::Vector3d::Zero();  // m/s^2
   // gust: D_i = amplitude_i * sin(omega * t + phase_i), omega in rad/s (thesis gust: 0.1).
@@ -40,7 +42,7 @@ struct WindConfig {
   // steps: piecewise-constant D, step_values[k] from step_times[k] on (before the first: zero).
   std::vector<double> step_times;                       // s, increasing
   std::vector<Eigen::Vector3d> step_values;             // m/s^2
-  // dryden: seeded turbulence, filtered white noise with standard deviation sigma per axis and
+  // gauss_markov: a seeded first-order random acceleration, filtered white noise with standard deviation sigma per axis and
   // correlation time tau, sampled at sample_dt and interpolated linearly; mean = amplitude.
   Eigen::Vector3d sigma = Eigen::Vector3d::Zero();      // m/s^2
   double tau = 1.0;                                     // s

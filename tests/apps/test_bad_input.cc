@@ -152,9 +152,21 @@ std::vector<Case> Cases() {
       {"csv_time_decreasing", "run", "wind: {type: csv, csv: w.csv}\n",
        {"w.csv=t,dx,dy,dz\n1,0,0,0\n0,0,0,0\n"}, "", "", ":1:", "wind.csv", "line 3"},
       // ---- Dryden at its limits built a 1.6 GB table first
-      {"dryden_table_limit", "run",
-       "duration: 36000\ndt: 0.05\nwind: {type: dryden, sigma: [1, 1, 1], sample_dt: 1e-5}\n", {},
+      {"gauss_markov_table_limit", "run",
+       "duration: 36000\ndt: 0.05\nwind: {type: gauss_markov, sigma: [1, 1, 1], sample_dt: 1e-5}\n", {},
        "", "", ":3:", "wind.sample_dt", "4000000"},
+      // ---- issue 12: the old first-order process is not Dryden; air (moving air) keys
+      {"wind_dryden_renamed", "run", "wind: {type: dryden, sigma: [1, 1, 1]}\n", {}, "", "",
+       ":1:", "wind.type", "gauss_markov"},
+      {"air_dryden_without_length", "run", "air: {type: dryden, sigma: [1, 1, 1], airspeed: 5}\n",
+       {}, "", "", ":1:", "air.length", "length scales"},
+      {"air_dryden_without_airspeed", "run",
+       "air: {type: dryden, sigma: [1, 1, 1], length: [20, 20, 3]}\n", {}, "", "", ":1:",
+       "air.airspeed", "must be > 0"},
+      {"air_unknown_type", "run", "air: {type: breeze}\n", {}, "", "", ":1:", "air.type",
+       "breeze"},
+      {"air_csv_header", "run", "air: {type: csv, csv: a.csv}\n", {"a.csv=t,dx,dy,dz\n0,1,2,3\n"},
+       "", "", ":1:", "air.csv", "t,vx,vy,vz"},
       // ---- named pipes (hung forever) and other non-regular files
       {"fifo_gains", "run", "gains: g.yaml\n", {"g.yaml=@fifo"}, "", "", ":1:", "gains",
        "not a regular file"},

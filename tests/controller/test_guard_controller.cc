@@ -36,7 +36,7 @@ double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 TEST(GuardWind, DrydenVarianceMeanAndCorrelationTimeMatchTheLaw) {
   WindConfig cfg;
-  cfg.type = "dryden";
+  cfg.type = "gauss_markov";
   cfg.sigma = Eigen::Vector3d(1.0, 2.0, 0.5);       // m/s^2
   cfg.amplitude = Eigen::Vector3d(0.3, -0.2, 0.1);  // m/s^2, the mean
   cfg.tau = 0.5;                                    // s

@@ -99,7 +99,7 @@ std::unique_ptr<Disturbance> MakeWind(const std::string& type) {
     cfg.omega = 2.0;
   } else if (type == "constant") {
     cfg.amplitude = Eigen::Vector3d(0.5, -0.3, 0.2);
-  } else if (type == "dryden") {
+  } else if (type == "gauss_markov") {
     cfg.sigma = Eigen::Vector3d(0.5, 0.5, 0.2);
     cfg.tau = 0.5;
     cfg.duration = 5.0;
@@ -123,7 +123,7 @@ TEST_F(MujocoTest, ThreadsGiveTheSerialResults) {
   heavy->SetMass(10.0);
   heavy->SetMode(ActuationMode::kBldc);
   const auto gust = MakeWind("gust"), constant = MakeWind("constant"),
-             dryden = MakeWind("dryden"), steps = MakeWind("steps");
+             dryden = MakeWind("gauss_markov"), steps = MakeWind("steps");
 
   std::vector<RunConfig> configs;
   const int n = 1000;  // 1 s at dt = 1e-3, RK4

@@ -396,7 +396,7 @@ TEST_F(MujocoTest, WindModelsMatchAnalytic) {
   configs[0].type = "steps";
   configs[0].step_times = {0.2505, 1.0};  // 0.2505 s: inside a step, between RK4 stages
   configs[0].step_values = {Eigen::Vector3d(1.0, -0.5, 0.3), Eigen::Vector3d(-0.5, 1.0, -0.2)};
-  configs[1].type = "dryden";
+  configs[1].type = "gauss_markov";
   configs[1].amplitude = Eigen::Vector3d(0.2, 0.1, 0.0);
   configs[1].sigma = Eigen::Vector3d(1.0, 1.0, 0.5);
   configs[1].tau = 0.3;
