@@ -37,7 +37,6 @@ add_library(quadsim_video MODULE ${CMAKE_CURRENT_SOURCE_DIR}/render/video_module
 target_link_libraries(quadsim_video PRIVATE quadsim_render)
 set_target_properties(quadsim_video PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QUADSIM_BUILD_MODULEDIR}
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(quadsim_video PRIVATE -Wl,--no-undefined)
 target_compile_options(quadsim_video PRIVATE -Wall -Wextra)
 
 # Input files and outputs (io/), the flight runner (run/), studies (study/), the command
