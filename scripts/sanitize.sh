@@ -21,7 +21,9 @@ launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-common=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DQUADSIM_BUILD_BENCH=OFF "${launcher[@]}")
+# No Python module: one built with a sanitizer cannot load into an uninstrumented python3.
+common=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DQUADSIM_BUILD_BENCH=OFF -DQUADSIM_BUILD_PYTHON=OFF
+        "${launcher[@]}")
 
 step() { echo "sanitize.sh: $*"; }
 elapsed() { echo "$((SECONDS - $1)) s"; }

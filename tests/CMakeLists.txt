@@ -72,6 +72,15 @@ foreach(mode run consumer)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS install)
 endforeach()
 
+# The Python bindings' pytest suite (apps/python/tests), with Debian's python3.
+if(TARGET quadsim_python)
+  add_test(NAME python_pytest
+           COMMAND ${QUADSIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/apps/python/tests)
+  set_tests_properties(python_pytest PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADSIM_BINARY_DIR=${PROJECT_BINARY_DIR};QUADSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
 # The layering rules (one mj_step, callbacks only in plugin/, controller/ pure).
 add_test(NAME architecture_layering
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layering.sh ${PROJECT_SOURCE_DIR})

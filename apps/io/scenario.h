@@ -9,6 +9,7 @@
 #ifndef QUADSIM_APPS_SCENARIO_H_
 #define QUADSIM_APPS_SCENARIO_H_
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -63,6 +64,8 @@ struct Scenario {
   // (controller/abi/quadsim_law.h) flies instead of `gains`; null for the built-in laws.
   std::shared_ptr<const LawLibrary> law;
   std::map<std::string, double> law_params;  // the scenario's params (checked; defaults apart)
+  // A law built in code (e.g. a Python class, apps/python): flies instead of law and gains.
+  std::function<std::unique_ptr<Controller>(const Airframe&)> make_controller;
   std::string gains_file;                 // gains file used ("" = the law's built-in defaults)
   // The resolved gains: the law's defaults (thesis Table 5-2 for bsmc), then the gains file,
   // then `switching`, then `gains_override`. Studies may edit them before RunScenario.

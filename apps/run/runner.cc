@@ -510,12 +510,30 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   return r;
 }
 
+ScenarioPlant::ScenarioPlant() = default;
+ScenarioPlant::~ScenarioPlant() = default;
+
+std::unique_ptr<ScenarioPlant> MakeScenarioPlant(const Scenario& s) {
+  auto out = std::make_unique<ScenarioPlant>();
+  out->quad = MakeModel(s, /*headless=*/true);
+  out->wind = MakeWind(s);
+  out->plant = std::make_unique<MujocoPlant>(out->quad.get(), out->wind.get());
+  out->x0.p_W = s.initial.position;
+  out->x0.euler = s.initial.euler;
+  out->omega0 = s.initial.rotor_speeds
+                    ? *s.initial.rotor_speeds
+                    : Eigen::Vector4d::Constant(out->quad->airframe().HoverSpeed());
+  return out;
+}
+
 std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& plant) {
   FlightLoopConfig config;
   ControlLaw law;
   config.law = s.law;  // a loaded law (controller/abi/) when set, else the gains' law
   config.law_params = s.law_params;
-  if (!s.law && (!ParseControlLaw(s.controller, &law) || law != s.gains.law())) {
+  config.make_controller = s.make_controller;  // a law built in code (the Python bindings)
+  if (!s.law && !s.make_controller &&
+      (!ParseControlLaw(s.controller, &law) || law != s.gains.law())) {
     throw ScenarioError(s.file + ": key 'controller': '" + s.controller +
                         "' does not match the law of its gains (" + ToString(s.gains.law()) + ")");
   }

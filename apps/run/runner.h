@@ -114,6 +114,23 @@ AirframeReport CheckAirframe(const Scenario& scenario);
 // (diverged, crashed) are results, not errors.
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options = {});
 
+// A scenario's MuJoCo plant for step-wise use (the Python environment, apps/python): the model
+// as a run flies it (headless), its wind, and the plant on them, with the run's initial state.
+// Throws ScenarioError on bad input.
+class QuadModel;
+class Disturbance;
+class MujocoPlant;
+struct ScenarioPlant {
+  std::unique_ptr<QuadModel> quad;
+  std::unique_ptr<Disturbance> wind;
+  std::unique_ptr<MujocoPlant> plant;
+  State x0;
+  Eigen::Vector4d omega0 = Eigen::Vector4d::Zero();
+  ScenarioPlant();
+  ~ScenarioPlant();
+};
+std::unique_ptr<ScenarioPlant> MakeScenarioPlant(const Scenario& scenario);
+
 // The closed loop (controller, trajectory, allocation) of a scenario for a plant with airframe
 // `plant` (the controller is told `controller_mass` when the scenario sets it). RunScenario and
 // the studies' analytic flights both build it here, so both plants see the same control.

@@ -16,8 +16,9 @@ FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
 std::unique_ptr<FlightLoop> FlightLoop::Create(const FlightLoopConfig& config,
                                                std::string* error) {
   std::unique_ptr<Controller> controller =
-      config.law ? config.law->MakeController(config.airframe, config.law_params, error)
-                 : MakeController(config.gains, config.airframe, error);
+      config.make_controller ? config.make_controller(config.airframe)
+      : config.law ? config.law->MakeController(config.airframe, config.law_params, error)
+                   : MakeController(config.gains, config.airframe, error);
   if (!controller) return nullptr;
   std::unique_ptr<Trajectory> trajectory =
       MakeTrajectory(config.trajectory, config.trajectory_params, error);

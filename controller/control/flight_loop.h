@@ -21,6 +21,7 @@
 #ifndef QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
 #define QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -73,6 +74,8 @@ struct FlightLoopConfig {
   // when set, with these parameters (undeclared or out of bounds: Create refuses).
   std::shared_ptr<const LawLibrary> law;
   std::map<std::string, double> law_params;
+  // Or a law built in code (the Python bindings' class): flies instead of both when set.
+  std::function<std::unique_ptr<Controller>(const Airframe&)> make_controller;
   std::string trajectory = "setpoint";  // setpoint | circle | eight | helix | waypoints
   ParamMap trajectory_params;           // see controller/trajectory/trajectories.h
   // The airframe the CONTROLLER believes (mass told, inertia, K_T, ...). The plant may differ.

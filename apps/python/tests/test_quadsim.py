@@ -1,0 +1,156 @@
+"""The Python bindings (issue 13): a scenario run from Python gives the metrics of `quadsim run`;
+the step-wise environment driven by the built-in law's actions reproduces a CLI flight; a
+Python law flies the set point; a study runs; bad input raises InputError."""
+import csv
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import quadsim
+
+QUIET = ["video.enabled=false", "figures.enabled=false"]
+
+
+def cli_run(quadsim_cli, scenario, overrides, out):
+    args = [quadsim_cli, "run", scenario, "--quiet", "--no-video", "--out", str(out)]
+    for o in overrides:
+        args += ["--set", o]
+    subprocess.run(args, check=True, timeout=120)
+    with open(os.path.join(str(out), "metrics.json")) as f:
+        return json.load(f)
+
+
+DETERMINISTIC = ("status", "status_time", "status_reason", "t_end", "iae", "ise", "itae", "itse",
+                 "chattering", "rotor", "rise_time", "settling_time", "overshoot", "controller",
+                 "mass")
+
+
+def test_run_gives_the_metrics_of_quadsim_run(scenarios, quadsim_cli, tmp_path):
+    path = os.path.join(scenarios, "circle.yaml")
+    overrides = QUIET + ["duration=3"]
+    cli = cli_run(quadsim_cli, path, overrides, tmp_path / "cli")
+    r = quadsim.run(quadsim.load_scenario(path, overrides))
+    assert r.status == "ok"
+    # every deterministic field equal, exactly (same code, same inputs: no tolerance)
+    for k in DETERMINISTIC:
+        assert r.metrics.get(k) == cli.get(k), k
+    assert set(quadsim.TIMESERIES_COLUMNS) <= set(r.timeseries)
+    x = r.timeseries["x"]
+    assert isinstance(x, np.ndarray) and x.shape == (3001,)
+    assert r.timeseries["t"][-1] == pytest.approx(3.0)
+
+
+def test_step_env_driven_by_the_built_in_law_reproduces_a_cli_flight(scenarios, quadsim_cli,
+                                                                      tmp_path):
+    # Euler integration: one controller evaluation per step, so holding the law's action over
+    # the step is exactly what `quadsim run` does (with RK4 the law runs at every stage).
+    path = os.path.join(scenarios, "setpoint.yaml")
+    overrides = QUIET + ["duration=2", "integrator=euler"]
+    cli_run(quadsim_cli, path, overrides, tmp_path / "cli")
+    with open(tmp_path / "cli" / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    env = quadsim.Env(quadsim.load_scenario(path, overrides), action="wrench")
+    obs, info = env.reset(seed=1)
+    assert obs.shape == (20,) and info["t"] == 0.0
+    names = env.observation_names
+    worst = 0.0
+    for k, row in enumerate(rows):
+        for i, n in enumerate(names[:12]):
+            worst = max(worst, abs(obs[i] - float(row[n])))
+        if k + 1 == len(rows):
+            break
+        obs, reward, terminated, truncated, info = env.step(env.law_action())
+        assert not terminated
+        assert reward <= 0.0
+    assert truncated
+    # timeseries.csv holds every digit (17 significant). Measured: the two flights agree to
+    # 4e-12 (m, m/s, rad, rad/s) after 2000 steps; the first difference is one ulp in a torque
+    # at the second step (the law inside the run and law_action outside the step do not see
+    # every input bit for bit the same way), so 1e-9 (a thousandth of a micrometre) is the bound:
+    # a wrong action, state or allocation shows as 1e-4 or more within the first steps.
+    assert worst <= 1e-9
+
+
+class PdLaw:
+    """A PD cascade written in Python: position PD to a commanded acceleration, small-angle
+    desired roll and pitch, attitude PD to torques."""
+    name = "py_pd"
+    output = "wrench"
+
+    def __init__(self, vehicle, kp=4.0, kd=3.0, kp_att=400.0, kd_att=40.0):
+        self.m, self.g = vehicle["mass"], vehicle["gravity"]
+        self.inertia = np.asarray(vehicle["inertia"])
+        self.kp, self.kd, self.kp_att, self.kd_att = kp, kd, kp_att, kd_att
+
+    def compute(self, x, r):
+        a = r["acceleration"] - self.kd * (x["velocity"] - r["velocity"]) \
+            - self.kp * (x["position"] - r["position"])
+        phi, theta = x["euler"][0], x["euler"][1]
+        thrust = self.m * (self.g + a[2]) / max(np.cos(phi) * np.cos(theta), 0.1)
+        s, c = np.sin(r["yaw"]), np.cos(r["yaw"])
+        g = self.g + a[2]
+        des = np.array([(a[0] * s - a[1] * c) / g, (a[0] * c + a[1] * s) / g, r["yaw"]])
+        e = x["euler"] - des
+        e[2] = np.remainder(e[2] + np.pi, 2 * np.pi) - np.pi
+        tau = self.inertia * (-self.kp_att * e - self.kd_att * x["body_rates"])
+        return [thrust, tau[0], tau[1], tau[2]]
+
+
+def test_a_python_law_flies_the_set_point(scenarios):
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=10"])
+    vehicle = quadsim.Env(s).vehicle()
+    r = quadsim.run(s, law=PdLaw(vehicle))
+    assert r.status == "ok"
+    assert r.metrics["controller"] == "py_pd"
+    ts = r.timeseries
+    err = np.sqrt((ts["x"] - ts["x_des"]) ** 2 + (ts["y"] - ts["y_des"]) ** 2 +
+                  (ts["z"] - ts["z_des"]) ** 2)
+    # the PD (poles at -1, -2 1/s in position) settles within 5 s: the last 2 s within 2 cm
+    assert err[-2000:].max() < 0.02
+
+
+def test_a_python_law_in_the_step_env_flies_the_set_point(scenarios):
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=8"])
+    env = quadsim.Env(s, action="wrench")
+    law = PdLaw(env.vehicle())
+    obs, info = env.reset()
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(law.compute(info["state"],
+                                                                        info["reference"]))
+        done = terminated or truncated
+    assert truncated and not terminated
+    assert np.linalg.norm(obs[0:3] - obs[16:19]) < 0.05
+
+
+def test_rotor_actions(scenarios):
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=1"])
+    env = quadsim.Env(s, action="rotors")
+    obs, _ = env.reset()
+    v = env.vehicle()
+    hover = v["mass"] * v["gravity"] / (4 * v["k_t"])
+    for _ in range(100):
+        obs, _, terminated, _, _ = env.step([1.1 * hover] * 4)
+    assert not terminated
+    assert obs[2] > 0.0 and obs[5] > 0.0  # more than the weight: it climbs
+
+
+def test_a_study_runs(tmp_path, scenarios):
+    base = tmp_path / "base.yaml"
+    base.write_text("duration: 1\nvideo: {enabled: false}\nfigures: {enabled: false}\n")
+    study = tmp_path / "sweep.yaml"
+    study.write_text("base: base.yaml\nplant: analytic\nfigures: false\ngrid: {mass: [1, 2]}\n")
+    rows, text = quadsim.sweep(str(study), threads=2)
+    assert [r["label"] for r in rows] == ["mass=1", "mass=2"]
+    assert all(r["status"] == "ok" for r in rows)
+    assert text.startswith("run,label,mass")
+
+
+def test_bad_input_raises_input_error(scenarios):
+    with pytest.raises(quadsim.InputError, match=r"circle.yaml: --set duration=-1: key 'duration'"):
+        quadsim.load_scenario(os.path.join(scenarios, "circle.yaml"), ["duration=-1"])
+    with pytest.raises(ValueError):
+        quadsim.Env(quadsim.load_scenario(os.path.join(scenarios, "circle.yaml")), action="x")
