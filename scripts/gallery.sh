@@ -5,7 +5,10 @@
 #                                   640x480: desired path blue, flown trail orange)
 #   media/eight_clip.mp4            8 s of the figure eight, 640x480 30 fps H.264 (browser-ready)
 #   media/eight_clip_poster.png     a frame of that clip (poster image for the README)
-# for <trajectory> in setpoint, circle, eight, helix (thesis 5.3.1-5.3.4).
+#   media/dryden_crosswind_clip.mp4 the first 12 s of the circle in Dryden air (chase camera)
+#   media/ground_effect_clip.mp4    the 4 s take-off in ground effect (fixed camera)
+# for <trajectory> in setpoint, circle, eight, helix (thesis 5.3.1-5.3.4), and the same two files
+# for dryden_crosswind and ground_effect (moving air and aerodynamics, docs/physics.md).
 #
 # Usage: scripts/gallery.sh            (builds ./build with scripts/build.sh if quadsim is missing)
 #        QUADSIM_BUILD_DIR=/path/to/build scripts/gallery.sh   (use another build)
@@ -31,7 +34,7 @@ mkdir -p "$work/media"
 
 # Stills: the whole flight with a 10 fps video (only its last frame is kept; the flown trail is
 # sampled at the frame rate, 0.1 s, fine for these speeds) from the fixed camera.
-for s in setpoint circle eight helix; do
+for s in setpoint circle eight helix dryden_crosswind ground_effect; do
   echo "gallery: $s"
   "$quadsim" run "apps/scenarios/$s.yaml" --out "$work/$s" --quiet \
     --set video.enabled=true --set video.camera=fixed --set video.fps=10 \
@@ -47,6 +50,17 @@ echo "gallery: clip"
   --set video.width=640 --set video.height=480 --set video.crf=28
 cp "$work/clip/video.mp4" "$work/media/eight_clip.mp4"
 ffmpeg -loglevel error -y -ss 7 -i "$work/clip/video.mp4" -frames:v 1 "$work/media/eight_clip_poster.png"
+
+# Moving air and aerodynamics (issue 12): two short clips, 640x480 30 fps.
+echo "gallery: air clips"
+"$quadsim" run apps/scenarios/dryden_crosswind.yaml --out "$work/dryden_clip" --quiet \
+  --set duration=12 --set video.enabled=true --set video.camera=chase --set video.fps=30 \
+  --set video.width=640 --set video.height=480 --set video.crf=28
+cp "$work/dryden_clip/video.mp4" "$work/media/dryden_crosswind_clip.mp4"
+"$quadsim" run apps/scenarios/ground_effect.yaml --out "$work/ge_clip" --quiet \
+  --set duration=4 --set video.enabled=true --set video.camera=fixed --set video.fps=30 \
+  --set video.width=640 --set video.height=480 --set video.crf=28
+cp "$work/ge_clip/video.mp4" "$work/media/ground_effect_clip.mp4"
 
 total=$(du -cb "$work"/media/* | tail -1 | cut -f1)
 if (( total > 5 * 1024 * 1024 )); then

@@ -285,6 +285,7 @@ class Recorder {
   Recorder(const Scenario& s, const QuadModel& quad, const FlightLoop& loop,
            const Disturbance* wind, const RunOptions& o)
       : s_(s), wind_(wind) {
+    if (s.air_enabled) air_ = s.air.Make(nullptr);
     total_ = static_cast<int>(std::floor(s.duration * s.video.fps + 1e-9));
     VideoSessionConfig c;
     c.width = s.video.width;
@@ -314,8 +315,13 @@ class Recorder {
       const Eigen::Vector3d a = wind_->Accel_W(t, sample.x.p_W);
       std::snprintf(buf, sizeof buf, "wind\t%.2f %.2f %.2f m/s2", a.x(), a.y(), a.z());
       left.push_back(buf);
-    } else {
+    } else if (!air_) {
       left.push_back("wind\tnone");
+    }
+    if (air_) {  // moving air (the scenario's `air`): its velocity at the vehicle
+      const Eigen::Vector3d v = air_->Velocity_W(t, sample.x.p_W);
+      std::snprintf(buf, sizeof buf, "air\t%.1f %.1f %.1f m/s", v.x(), v.y(), v.z());
+      left.push_back(buf);
     }
     std::snprintf(buf, sizeof buf, "|e_p|\t%.3f m", (sample.x.p_W - sample.log.ref.p).norm());
     left.push_back(buf);
@@ -337,6 +343,7 @@ class Recorder {
 
  private:
   const Scenario& s_;
+  std::unique_ptr<AirField> air_;  // the same field as the plant's (same seed: same table)
   const Disturbance* wind_;
   std::unique_ptr<VideoSession> session_;
   int frames_ = 0, total_ = 0;
