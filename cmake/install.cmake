@@ -9,6 +9,7 @@
 #   P/lib/quadsim/libquadsim_sta.so   the super-twisting example law (apps/laws/super_twisting)
 #   P/include/quadsim/{controller,plugin,apps}/...   with -I P/include/quadsim the source tree's
 #       includes work: #include "controller/control/flight_loop.h"
+#   P/lib/python3/dist-packages/quadsim   the Python package (apps/python), when built
 #   P/lib/cmake/quadsim/quadsim-config.cmake   find_package(quadsim) with the targets
 #       quadsim::controller (no MuJoCo), quadsim::plugin, quadsim::render, quadsim::app, the
 #       header-only quadsim::law_abi (the C ABI of a control law) and the executable

@@ -24,3 +24,11 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/quadsim/__init__.py
                ${QUADSIM_PYTHON_DIR}/quadsim/__init__.py COPYONLY)
 
 # Its pytest suite (apps/python/tests) is a ctest test: tests/CMakeLists.txt.
+
+# cmake --install: the package in P/lib/python3/dist-packages/quadsim (PYTHONPATH=that folder's
+# parent, or a prefix already on Debian's sys.path such as /usr/local). Installed, it finds the
+# shipped data in P/share/quadsim, four folders up from itself (quadsim/__init__.py).
+set(QUADSIM_INSTALL_PYTHONDIR "lib/python3/dist-packages/quadsim")
+install(TARGETS quadsim_python LIBRARY DESTINATION ${QUADSIM_INSTALL_PYTHONDIR})
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/quadsim/__init__.py
+        DESTINATION ${QUADSIM_INSTALL_PYTHONDIR})

@@ -59,7 +59,23 @@ PY
       || fail "compare: exit $?"
   grep -qF "$share/apps/gains/thesis.yaml" "$tmp/out/compare/compare.csv" \
       || fail "compare: gains not from the installed share folder"
-  echo "test_install: the moved install ran setpoint, x_airframe and compare from $share"
+  # The Python package (when the build has it): imported from the moved prefix, it finds the
+  # installed models and flies a scenario with no source tree or QUADSIM_DATA_DIR.
+  if [[ -d $build/python/quadsim ]]; then
+    py=$p/lib/python3/dist-packages
+    [[ -f $py/quadsim/__init__.py ]] || fail "the Python package is not installed"
+    PYTHONPATH=$py /usr/bin/python3 - "$share" <<'PY' || fail "installed Python package: a flight failed"
+import os, sys
+import quadsim
+share = os.path.realpath(sys.argv[1])
+assert os.path.realpath(os.environ["QUADSIM_DATA_DIR"]) == share, os.environ["QUADSIM_DATA_DIR"]
+r = quadsim.run(quadsim.load_scenario(os.path.join(share, "apps/scenarios/setpoint.yaml"),
+                                      ["duration=0.3"]))
+assert r.status == "ok", r
+assert os.path.realpath(r.metrics["scenario"]["model"]).startswith(share), r.metrics["scenario"]["model"]
+PY
+  fi
+  echo "test_install: the moved install ran setpoint, x_airframe, compare and Python from $share"
   ;;
 consumer)
   # The consumer is compiled and linked with the build's own flags, so that the libraries of an

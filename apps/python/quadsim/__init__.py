@@ -13,12 +13,16 @@ import numpy as np
 
 # The shipped data (models, scenarios, gains): $QUADSIM_DATA_DIR, else, for the package in a
 # build folder (<build>/python/quadsim), the source tree that build names (apps/io/data_dir.h).
+# Installed (cmake --install, P/lib/python3/dist-packages/quadsim), the data is P/share/quadsim.
 if not os.environ.get("QUADSIM_DATA_DIR"):
-    _named = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                          "quadsim-source-dir")
+    _here = os.path.dirname(os.path.abspath(__file__))
+    _named = os.path.join(_here, "..", "..", "quadsim-source-dir")
+    _installed = os.path.join(_here, "..", "..", "..", "..", "share", "quadsim")
     if os.path.isfile(_named):
         with open(_named) as _f:
             os.environ["QUADSIM_DATA_DIR"] = _f.readline().strip()
+    elif os.path.isdir(os.path.join(_installed, "models")):
+        os.environ["QUADSIM_DATA_DIR"] = os.path.normpath(_installed)
 
 from ._quadsim import InputError, Scenario, TIMESERIES_COLUMNS, load_scenario
 from . import _quadsim
