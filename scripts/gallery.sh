@@ -8,7 +8,10 @@
 #   media/dryden_crosswind_clip.mp4 the first 12 s of the circle in Dryden air (chase camera)
 #   media/ground_effect_clip.mp4    the 4 s take-off in ground effect (fixed camera)
 # for <trajectory> in setpoint, circle, eight, helix (thesis 5.3.1-5.3.4), and the same two files
-# for dryden_crosswind and ground_effect (moving air and aerodynamics, docs/physics.md).
+# for dryden_crosswind and ground_effect (moving air and aerodynamics, docs/physics.md), and
+#   media/<model>_chase.png         the micro (crazyflie) and heavy-lift quadrotor on the thesis
+#                                   circle at 8 s, chase camera (it frames each at its own size)
+#   media/<model>_clip.mp4          their first 8 s, 480x360 30 fps
 #
 # Usage: scripts/gallery.sh            (builds ./build with scripts/build.sh if quadsim is missing)
 #        QUADSIM_BUILD_DIR=/path/to/build scripts/gallery.sh   (use another build)
@@ -61,6 +64,15 @@ cp "$work/dryden_clip/video.mp4" "$work/media/dryden_crosswind_clip.mp4"
   --set duration=4 --set video.enabled=true --set video.camera=fixed --set video.fps=30 \
   --set video.width=640 --set video.height=480 --set video.crf=28
 cp "$work/ge_clip/video.mp4" "$work/media/ground_effect_clip.mp4"
+# The micro and the heavy-lift quadrotor (models/crazyflie.xml, models/heavy_lift.xml).
+for m in crazyflie heavy_lift; do
+  echo "gallery: $m"
+  "$quadsim" run "apps/scenarios/${m}_circle.yaml" --out "$work/$m" --quiet \
+    --set duration=8 --set video.enabled=true --set video.camera=chase --set video.fps=30 \
+    --set video.width=480 --set video.height=360 --set video.crf=30 --set figures.enabled=false
+  cp "$work/$m/video.mp4" "$work/media/${m}_clip.mp4"
+  cp "$work/$m/last_frame.png" "$work/media/${m}_chase.png"
+done
 
 total=$(du -cb "$work"/media/* | tail -1 | cut -f1)
 if (( total > 5 * 1024 * 1024 )); then

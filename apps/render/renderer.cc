@@ -153,7 +153,9 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
   rgb_bottom_up_.assign(rgb_.size(), 0);
 
   // Rotors: actuators that act on a site. Radius, height and colour from the largest cylinder
-  // geom of the site's body centred within 0.1 m of the site (the rotor disc), if any.
+  // geom of the site's body centred over the site (horizontally within its own radius, and within
+  // two radii above or below: the rotor disc), if any. Relative to the disc, so a 45 mm micro
+  // rotor does not pick its neighbour's disc 60 mm away.
   if (options.rotor_decor) {
     for (int i = 0; i < m_->nu; ++i) {
       if (m_->actuator_trntype[i] != mjTRN_SITE) continue;
@@ -169,7 +171,11 @@ Renderer::Renderer(const mjModel* m, int width, int height, const RenderOptions&
       for (int g = 0; g < m_->ngeom; ++g) {
         if (m_->geom_bodyid[g] != body || m_->geom_type[g] != mjGEOM_CYLINDER) continue;
         const Eigen::Vector3d gp(m_->geom_pos + 3 * g);
-        if ((gp - sp).norm() > 0.1 || m_->geom_size[3 * g] <= best) continue;
+        const double radius = m_->geom_size[3 * g];
+        if ((gp - sp).head<2>().norm() > radius || std::abs(gp.z() - sp.z()) > 2.0 * radius ||
+            radius <= best) {
+          continue;
+        }
         best = m_->geom_size[3 * g];
         r.radius = best;
         r.height = (gp - sp).norm() + m_->geom_size[3 * g + 1];
@@ -360,7 +366,7 @@ void Renderer::AddRotors(const mjData* d) {
     if (mjvGeom* gb = NewGeom(mjGEOM_BOX, {{0.08f, 0.08f, 0.09f, 1.0f}})) {
       // a flat box along the blade (cheaper than a capsule): axes blade, ez x blade, ez
       const Eigen::Vector3d u = blade.normalized(), v = ez.cross(u);
-      const double half_w = std::max(0.006, 0.09 * r.radius);
+      const double half_w = 0.09 * r.radius;  // relative: a micro rotor gets a thin blade too
       const mjtNum size[3] = {0.95 * r.radius, half_w, 0.3 * half_w};
       const mjtNum pos[3] = {hub.x(), hub.y(), hub.z()};
       const mjtNum mat[9] = {u.x(), v.x(), ez.x(), u.y(), v.y(), ez.y(), u.z(), v.z(), ez.z()};
@@ -379,7 +385,7 @@ void Renderer::AddRotors(const mjData* d) {
     const double phi0 = std::atan2(out.dot(ey), out.dot(ex)) - r.spin * 100.0 * kDeg;
     const int nseg = 9;
     const double span = 200.0 * kDeg;
-    const double width = std::max(0.005, 0.06 * r.radius);
+    const double width = 0.06 * r.radius;
     auto arc_point = [&](double phi) {
       return Eigen::Vector3d(p + ez * z_lift +
                              arc_r * (std::cos(phi) * ex + std::sin(phi) * ey));

@@ -1,10 +1,13 @@
 // Any airframe a user brings (issue 14): the model owns its mass and inertia unless the scenario
 // overrides them, an override is reported (model value, flown value), a vehicle that cannot hover
 // is reported up front, not discovered as a crash.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -110,6 +113,72 @@ TEST(Airframes, ATrajectoryBeyondTheThrustIsReported) {
   // the thesis eight itself has margin
   EXPECT_TRUE(CheckAirframe(LoadScenario(SourcePath("apps/scenarios/eight.yaml"))).warnings.empty());
 }
+
+// --- every shipped model flies (issue 14)
+
+// The vehicle models of models/ (every .xml but scene.xml), by file name.
+std::vector<std::string> ShippedModels() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(SourcePath("models"))) {
+    const std::string n = e.path().filename().string();
+    if (e.path().extension() == ".xml" && n != "scene.xml") out.push_back(n);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The shipped scenarios flying `model` (apps/scenarios/*.yaml whose resolved model is it).
+std::vector<Scenario> ScenariosOf(const std::string& model) {
+  std::vector<Scenario> out;
+  for (const auto& e : fs::directory_iterator(SourcePath("apps/scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    Scenario s = LoadScenario(e.path().string());
+    if (fs::path(s.model).filename().string() == model) out.push_back(s);
+  }
+  std::sort(out.begin(), out.end(), [](const Scenario& a, const Scenario& b) { return a.file < b.file; });
+  return out;
+}
+
+class ShippedModel : public testing::TestWithParam<std::string> {};
+
+// GIVEN a shipped model and each law and gains file its shipped ideal-mode scenarios fly it with
+// WHEN flown on the thesis circle (50 s) and the thesis set point (20 s) in ideal mode, no wind,
+// THEN both are ok (flight status rules of docs/metrics.md: no divergence, no crash). Every model
+// must have at least one such scenario. A bldc scenario of a model (its name ends in _bldc) must
+// fly its own circle ok too.
+TEST_P(ShippedModel, FliesTheCircleAndTheSetPointWithItsShippedGains) {
+  const std::string model = GetParam();
+  const std::vector<Scenario> scenarios = ScenariosOf(model);
+  std::set<std::pair<std::string, std::string>> laws;  // (controller, gains file)
+  for (const Scenario& s : scenarios) {
+    const std::string stem = fs::path(s.file).stem().string();
+    if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, "_bldc") == 0) {
+      SCOPED_TRACE(s.file);
+      const RunResult r = Fly(s.file, {});
+      EXPECT_EQ(r.status, FlightStatus::kOk) << r.error << " at " << r.status_time << " s";
+      EXPECT_EQ(s.trajectory, "circle");
+      continue;
+    }
+    if (s.actuation != ActuationMode::kIdeal) continue;
+    if (!laws.insert({s.controller, s.gains_file}).second) continue;
+    const std::vector<std::pair<std::string, std::string>> flights = {
+        {"trajectory={type: circle, cx: 0, cy: 0.5, radius: 0.5, period: 40, z: 3}", "duration=50"},
+        {"trajectory={type: setpoint, x: 2, y: 2, z: 4}", "duration=20"}};
+    for (const auto& [trajectory, duration] : flights) {
+      SCOPED_TRACE(s.file + " " + trajectory);
+      const RunResult r = Fly(s.file, {trajectory, duration, "wind={type: none}", "actuation=ideal"});
+      EXPECT_EQ(r.status, FlightStatus::kOk) << r.error << " at " << r.status_time << " s";
+    }
+  }
+  EXPECT_GE(laws.size(), 1u) << model << ": no shipped ideal-mode scenario flies it";
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ShippedModel, testing::ValuesIn(ShippedModels()),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace quadsim

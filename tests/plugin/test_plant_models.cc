@@ -64,7 +64,7 @@ std::string PlusXml() { return ShippedXmlWithoutScene("quadrotor.xml"); }
 
 TEST_F(MujocoTest, EveryShippedModelLoadsAndSteps) {
   const std::vector<std::string> files = ShippedModels();
-  ASSERT_GE(files.size(), 4u);  // quadrotor, quadrotor_x, quadrotor_payload, scene
+  ASSERT_GE(files.size(), 6u);  // the five vehicles and scene
   int quads = 0;
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
@@ -99,7 +99,7 @@ TEST_F(MujocoTest, EveryShippedModelLoadsAndSteps) {
       testing_util::MujocoTest::ExpectNoDataWarnings(d.get());
     }
   }
-  EXPECT_EQ(quads, 3);
+  EXPECT_EQ(quads, 5);  // quadrotor, _x, _payload, crazyflie, heavy_lift
 }
 
 // --- the Airframe is what the MJCF says

@@ -1,0 +1,16 @@
+# The thesis set point (2, 2, 4) m flown by the 15 kg heavy-lift quadrotor
+# (models/heavy_lift.xml), ideal actuation, BSMC gains tuned for it (apps/gains/heavy_lift.yaml).
+description: "Heavy-lift quadrotor (15 kg): thesis set point, tuned BSMC gains, ideal"
+model: ../../models/heavy_lift.xml
+controller: bsmc
+gains: ../gains/heavy_lift.yaml
+trajectory: {type: setpoint, x: 2, y: 2, z: 4, psi: 0}
+actuation: ideal
+duration: 20
+initial: {position: [0, 0, 0], euler: [0, 0, 0.5]}
+# sat(delta/0.1) in the attitude loops too: with the tuned gains' sign there the yaw torque
+# chatters between its (4.53) limits at every step (rotors 1, 3 and 2, 4 switching off in turn);
+# sat gives the same IAE (to 1e-3) without it.
+switching:
+  attitude: {function: sat, boundary: 0.1}
+video: {camera: chase}
