@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -77,11 +75,7 @@ class TableAir : public AirField {
   TableAir(std::vector<double> t, std::vector<Eigen::Vector3d> v, std::string d)
       : t_(std::move(t)), v_(std::move(v)), d_(std::move(d)) {}
   Eigen::Vector3d Velocity_W(double t, const Eigen::Vector3d&) const override {
-    if (t <= t_.front()) return v_.front();
-    if (t >= t_.back()) return v_.back();
-    const size_t k = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
-    const double s = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
-    return (1.0 - s) * v_[k - 1] + s * v_[k];
+    return InterpolateSamples(t_, v_, t);
   }
   std::string Describe() const override { return d_; }
 
@@ -91,19 +85,6 @@ class TableAir : public AirField {
   std::string d_;
 };
 
-std::string Trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
-  return out;
-}
 
 double Airspeed(const AirConfig& c) { return c.airspeed > 0.0 ? c.airspeed : c.mean.norm(); }
 
@@ -245,45 +226,10 @@ std::unique_ptr<AirField> AirConfig::Make(std::string* error) const {
     return std::make_unique<TableAir>(std::move(t), std::move(v), os.str());
   }
   if (type == "csv") {
-    if (csv_path.empty()) return fail("air.csv: empty path");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(csv_path, ec)) {
-      return fail("air.csv: not a regular file: " + csv_path);
-    }
-    const auto bytes = std::filesystem::file_size(csv_path, ec);
-    if (ec || bytes > kMaxWindCsvBytes) {
-      return fail("air.csv: '" + csv_path + "' is larger than the limit of " +
-                  std::to_string(kMaxWindCsvBytes >> 20) + " MB");
-    }
-    std::ifstream in(csv_path);
-    std::string line;
-    if (!in || !std::getline(in, line)) return fail("air.csv: '" + csv_path + "' is empty");
-    const std::vector<std::string> header = SplitCsv(line);
-    if (header != std::vector<std::string>{"t", "vx", "vy", "vz"}) {
-      return fail("air.csv: '" + csv_path + "' line 1: header must be t,vx,vy,vz");
-    }
     std::vector<double> t;
     std::vector<Eigen::Vector3d> v;
-    int line_no = 1;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (Trim(line).empty()) continue;
-      const std::vector<std::string> cells = SplitCsv(line);
-      double num[4];
-      bool ok = cells.size() == 4;
-      for (int k = 0; ok && k < 4; ++k) {
-        char* end = nullptr;
-        num[k] = std::strtod(cells[k].c_str(), &end);
-        ok = !cells[k].empty() && end != nullptr && *end == '\0' && std::isfinite(num[k]);
-      }
-      const std::string where = "air.csv: '" + csv_path + "' line " + std::to_string(line_no);
-      if (!ok) return fail(where + ": expected 4 finite numbers t,vx,vy,vz");
-      if (!t.empty() && !(num[0] > t.back())) return fail(where + ": t must increase strictly");
-      if (t.size() >= kMaxWindSamples) return fail(where + ": too many rows");
-      t.push_back(num[0]);
-      v.emplace_back(num[1], num[2], num[3]);
-    }
-    if (t.empty()) return fail("air.csv: '" + csv_path + "' has no data rows");
+    std::string why;
+    if (!ReadSampleCsv(csv_path, "air.csv", {"vx", "vy", "vz"}, &t, &v, &why)) return fail(why);
     const std::string d = "air csv " + csv_path + " (" + std::to_string(t.size()) + " rows)";
     return std::make_unique<TableAir>(std::move(t), std::move(v), d);
   }

@@ -88,11 +88,7 @@ class TableWind : public Disturbance {
   TableWind(std::vector<double> t, std::vector<Eigen::Vector3d> v, std::string description)
       : t_(std::move(t)), v_(std::move(v)), description_(std::move(description)) {}
   Eigen::Vector3d Accel_W(double t, const Eigen::Vector3d&) const override {
-    if (t <= t_.front()) return v_.front();
-    if (t >= t_.back()) return v_.back();
-    const size_t k = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
-    const double s = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
-    return (1.0 - s) * v_[k - 1] + s * v_[k];
+    return InterpolateSamples(t_, v_, t);
   }
   std::string Describe() const override { return description_; }
 
@@ -118,6 +114,71 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 }
 
 }  // namespace
+
+Eigen::Vector3d InterpolateSamples(const std::vector<double>& t,
+                                   const std::vector<Eigen::Vector3d>& v, double time) {
+  if (time <= t.front()) return v.front();
+  if (time >= t.back()) return v.back();
+  const size_t k = static_cast<size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());
+  const double s = (time - t[k - 1]) / (t[k] - t[k - 1]);
+  return (1.0 - s) * v[k - 1] + s * v[k];
+}
+
+bool ReadSampleCsv(const std::string& path, const std::string& key,
+                   const std::array<std::string, 3>& columns, std::vector<double>* t,
+                   std::vector<Eigen::Vector3d>* v, std::string* error) {
+  auto fail = [error](const std::string& msg) {
+    if (error != nullptr) *error = msg;
+    return false;
+  };
+  const std::string names = "t," + columns[0] + "," + columns[1] + "," + columns[2];
+  if (path.empty()) return fail(key + ": empty path");
+  // A regular file of bounded size: a named pipe would block the open, a huge file the run.
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return fail(key + ": file not found: " + path);
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return fail(key + ": not a regular file: " + path);
+  }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > kMaxWindCsvBytes) {
+    return fail(key + ": '" + path + "' is larger than the limit of " +
+                std::to_string(kMaxWindCsvBytes >> 20) + " MB");
+  }
+  std::ifstream in(path);
+  if (!in) return fail(key + ": cannot open '" + path + "'");
+  std::string line;
+  if (!std::getline(in, line)) return fail(key + ": '" + path + "' is empty");
+  const std::vector<std::string> header = SplitCsv(line);
+  if (header != std::vector<std::string>{"t", columns[0], columns[1], columns[2]}) {
+    return fail(key + ": '" + path + "' line 1: header must be " + names);
+  }
+  t->clear();
+  v->clear();
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const std::vector<std::string> cells = SplitCsv(line);
+    double num[4];
+    bool ok = cells.size() == 4;
+    for (int k = 0; ok && k < 4; ++k) {
+      char* end = nullptr;
+      num[k] = std::strtod(cells[k].c_str(), &end);
+      ok = !cells[k].empty() && end != nullptr && *end == '\0' && std::isfinite(num[k]);
+    }
+    const std::string where = key + ": '" + path + "' line " + std::to_string(line_no);
+    if (!ok) return fail(where + ": expected 4 finite numbers " + names);
+    if (!t->empty() && !(num[0] > t->back())) return fail(where + ": t must increase strictly");
+    if (t->size() >= kMaxWindSamples) {
+      return fail(where + ": more than the limit of " + std::to_string(kMaxWindSamples) +
+                  " rows");
+    }
+    t->push_back(num[0]);
+    v->emplace_back(num[1], num[2], num[3]);
+  }
+  if (t->empty()) return fail(key + ": '" + path + "' has no data rows");
+  return true;
+}
 
 std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
   auto fail = [error](const std::string& msg) -> std::unique_ptr<Disturbance> {
@@ -200,52 +261,10 @@ std::unique_ptr<Disturbance> WindConfig::Make(std::string* error) const {
     return std::make_unique<TableWind>(std::move(t), std::move(v), os.str());
   }
   if (type == "csv") {
-    if (csv_path.empty()) return fail("wind.csv: empty path");
-    // A regular file of bounded size: a named pipe would block the open, a huge file the run.
-    std::error_code ec;
-    if (!std::filesystem::exists(csv_path, ec)) return fail("wind.csv: file not found: " + csv_path);
-    if (!std::filesystem::is_regular_file(csv_path, ec)) {
-      return fail("wind.csv: not a regular file: " + csv_path);
-    }
-    const auto bytes = std::filesystem::file_size(csv_path, ec);
-    if (ec || bytes > kMaxWindCsvBytes) {
-      return fail("wind.csv: '" + csv_path + "' is larger than the limit of " +
-                  std::to_string(kMaxWindCsvBytes >> 20) + " MB");
-    }
-    std::ifstream in(csv_path);
-    if (!in) return fail("wind.csv: cannot open '" + csv_path + "'");
-    std::string line;
-    if (!std::getline(in, line)) return fail("wind.csv: '" + csv_path + "' is empty");
-    const std::vector<std::string> header = SplitCsv(line);
-    if (header.size() != 4 || header[0] != "t" || header[1] != "dx" || header[2] != "dy" ||
-        header[3] != "dz") {
-      return fail("wind.csv: '" + csv_path + "' line 1: header must be t,dx,dy,dz");
-    }
     std::vector<double> t;
     std::vector<Eigen::Vector3d> v;
-    int line_no = 1;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (Trim(line).empty()) continue;
-      const std::vector<std::string> cells = SplitCsv(line);
-      double num[4];
-      bool ok = cells.size() == 4;
-      for (int k = 0; ok && k < 4; ++k) {
-        char* end = nullptr;
-        num[k] = std::strtod(cells[k].c_str(), &end);
-        ok = !cells[k].empty() && end != nullptr && *end == '\0' && std::isfinite(num[k]);
-      }
-      const std::string where = "wind.csv: '" + csv_path + "' line " + std::to_string(line_no);
-      if (!ok) return fail(where + ": expected 4 finite numbers t,dx,dy,dz");
-      if (!t.empty() && !(num[0] > t.back())) return fail(where + ": t must increase strictly");
-      if (t.size() >= kMaxWindSamples) {
-        return fail(where + ": more than the limit of " + std::to_string(kMaxWindSamples) +
-                    " rows");
-      }
-      t.push_back(num[0]);
-      v.emplace_back(num[1], num[2], num[3]);
-    }
-    if (t.empty()) return fail("wind.csv: '" + csv_path + "' has no data rows");
+    std::string why;
+    if (!ReadSampleCsv(csv_path, "wind.csv", {"dx", "dy", "dz"}, &t, &v, &why)) return fail(why);
     const std::string description = "csv " + csv_path + " (" + std::to_string(t.size()) + " rows)";
     return std::make_unique<TableWind>(std::move(t), std::move(v), description);
   }

@@ -7,6 +7,7 @@
 #ifndef QUADSIM_CONTROLLER_WIND_H_
 #define QUADSIM_CONTROLLER_WIND_H_
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -28,6 +29,19 @@ class Disturbance {
 // rows of a CSV (24 + 8 bytes each, so at most 128 MB), and the size of a CSV file.
 constexpr std::size_t kMaxWindSamples = 4000000;
 constexpr std::size_t kMaxWindCsvBytes = std::size_t{256} << 20;  // 256 MB
+
+// A 3-vector signal sampled at strictly increasing times t (at least one sample): linear in
+// between, held at both ends. The tabulated wind (csv, gauss_markov) and air (csv, dryden) fields.
+Eigen::Vector3d InterpolateSamples(const std::vector<double>& t,
+                                   const std::vector<Eigen::Vector3d>& v, double time);
+
+// Reads samples from a CSV with the header `t,<columns>` (three value columns): a regular file
+// of at most kMaxWindCsvBytes, finite numbers, t strictly increasing, at most kMaxWindSamples
+// rows, blank lines skipped. `key` names the scenario key in the messages ("wind.csv",
+// "air.csv"). On a fault returns false and sets *error (the file and line).
+bool ReadSampleCsv(const std::string& path, const std::string& key,
+                   const std::array<std::string, 3>& columns, std::vector<double>* t,
+                   std::vector<Eigen::Vector3d>* v, std::string* error);
 
 // Configuration of every shipped disturbance model; see WindConfig::Make.
 struct WindConfig {
