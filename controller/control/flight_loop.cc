@@ -6,6 +6,26 @@
 #include "controller/trajectory/trajectories.h"
 
 namespace quadsim {
+namespace {
+
+// What one evaluation asked for (the law's wrench and rotor squares) and commanded.
+void FillLog(double t, const Reference& ref, const ControlOutput& out, double thrust,
+             const Eigen::Vector3d& torque, const Eigen::Vector4d& squares,
+             const Eigen::Vector4d& feasible, const ActuatorCommand& cmd, FlightLog* log) {
+  log->t = t;
+  log->ref = ref;
+  log->euler_des = out.euler_des;
+  log->thrust = thrust;
+  log->torque = torque;
+  log->squares = squares;
+  log->omega_des = feasible.cwiseSqrt();
+  log->u = cmd.u;
+  log->valid = out.valid;
+  log->sliding = out.sliding;
+  log->sliding_att = out.sliding_att;
+}
+
+}  // namespace
 
 FlightLoop::FlightLoop(std::unique_ptr<Controller> controller,
                        std::unique_ptr<Trajectory> trajectory, const Airframe& airframe,
@@ -56,19 +76,7 @@ ActuatorCommand FlightLoop::Compute(double t, const State& x, const Eigen::Vecto
       cmd.u[i] = MotorVoltage(airframe_, actuation_.k_omega, omega_des[i], w);
     }
   }
-  if (log != nullptr) {
-    log->t = t;
-    log->ref = ref;
-    log->euler_des = out.euler_des;
-    log->thrust = thrust;
-    log->torque = torque;
-    log->squares = squares;
-    log->omega_des = feasible.cwiseSqrt();
-    log->u = cmd.u;
-    log->valid = out.valid;
-    log->sliding = out.sliding;
-    log->sliding_att = out.sliding_att;
-  }
+  if (log != nullptr) FillLog(t, ref, out, thrust, torque, squares, feasible, cmd, log);
   return cmd;
 }
 
@@ -91,17 +99,7 @@ ActuatorCommand FlightLoop::ComputeRotors(double t, const Reference& ref, const 
   }
   if (log != nullptr) {
     const Eigen::Vector4d wrench = mixer_ * squares;
-    log->t = t;
-    log->ref = ref;
-    log->euler_des = out.euler_des;
-    log->thrust = wrench[0];
-    log->torque = wrench.tail<3>();
-    log->squares = squares;
-    log->omega_des = feasible.cwiseSqrt();
-    log->u = cmd.u;
-    log->valid = out.valid;
-    log->sliding = out.sliding;
-    log->sliding_att = out.sliding_att;
+    FillLog(t, ref, out, wrench[0], wrench.tail<3>(), squares, feasible, cmd, log);
   }
   return cmd;
 }
