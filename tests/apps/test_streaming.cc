@@ -27,6 +27,7 @@ using testing_util::kBinary;
 using testing_util::Q;
 using testing_util::Quadsim;
 using testing_util::Result;
+using testing_util::Shell;
 using testing_util::TempDir;
 
 std::string SourcePath(const std::string& rel) {
@@ -179,15 +180,9 @@ TEST(Streaming, MissingVideoModuleIsAClearErrorAndWritesNothing) {
   const std::string cmd = "QUADSIM_VIDEO_MODULE=" + Q(missing) + " " + Q(kBinary) + " run " +
                           Q(SourcePath("apps/scenarios/setpoint.yaml")) + " --out " +
                           Q(tmp.Path("out3")) + " --quiet --set duration=0.2 2>&1 </dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
-  const int status = pclose(p);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  const Result failed = Shell(cmd);
+  const std::string& text = failed.output;
+  EXPECT_EQ(failed.exit_code, 1) << text;
   EXPECT_NE(text.find("libquadsim_video.so"), std::string::npos) << text;
   EXPECT_NE(text.find(missing), std::string::npos) << "names where it looked: " << text;
   EXPECT_NE(text.find("--no-video"), std::string::npos) << text;
@@ -234,13 +229,9 @@ TEST(Streaming, HeadlessRunMapsNoRendererOrEncoderAndVideoLoadsThem) {
 // studies start without them.
 TEST(Streaming, BinaryDoesNotNeedRendererOrEncoder) {
   const std::string cmd = "readelf -d " + Q(kBinary) + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
-  ASSERT_EQ(pclose(p), 0) << text;
+  const Result readelf = Shell(cmd);
+  const std::string& text = readelf.output;
+  ASSERT_EQ(readelf.exit_code, 0) << text;
   ASSERT_NE(text.find("(NEEDED)"), std::string::npos) << text;  // readelf did read it
   ASSERT_NE(text.find("libmujoco"), std::string::npos) << text;
   for (const char* lib : {"OSMesa", "libav", "libsw", "LLVM", "libGL"}) {

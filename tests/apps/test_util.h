@@ -55,13 +55,10 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-// Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), stdout and stderr captured
-// together, no standard input, killed after 60 s so that a hang fails the test instead of
-// blocking the suite.
-inline Result Quadsim(const std::string& args, const std::string& cwd = ".") {
+// Runs a shell command line and captures what it prints (the caller redirects stderr and
+// stdin); exit_code -1 when it did not exit normally.
+inline Result Shell(const std::string& cmd) {
   Result r;
-  const std::string cmd = "cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
-                          " 2>&1 </dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
@@ -70,6 +67,14 @@ inline Result Quadsim(const std::string& args, const std::string& cwd = ".") {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), stdout and stderr captured
+// together, no standard input, killed after 60 s so that a hang fails the test instead of
+// blocking the suite.
+inline Result Quadsim(const std::string& args, const std::string& cwd = ".") {
+  return Shell("cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
+               " 2>&1 </dev/null");
 }
 
 // Single-quotes a path for the shell.
