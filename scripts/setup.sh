@@ -7,7 +7,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev gnuplot-nox
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev ccache valgrind
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
 missing=()
