@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <unordered_map>
 
 namespace quadsim {
 
@@ -35,37 +36,83 @@ std::string KeyText(const YAML::Node& key) {
   return YamlFlow(key);
 }
 
-// Every map key under `node` must be a plain (scalar) name and appear once per map. A key that
+using FailFn =
+    std::function<void(const std::string&, const YAML::Node&, const std::string&)>;
+
+// Every map key under a node must be a plain (scalar) name and appear once per map. A key that
 // is not a plain name (`~:`, `[a]:`, `{a: 1}:`, an empty flow entry) is refused here, before
 // anything looks keys up: yaml-cpp's lookup by name never matches such a key.
-// fail(key, node, what) reports; `prefix` is the dotted key of `node`.
-void CheckKeys(const YAML::Node& node, const std::string& prefix,
-               const std::function<void(const std::string&, const YAML::Node&,
-                                        const std::string&)>& fail) {
-  auto join = [&](const std::string& k) { return prefix.empty() ? k : prefix + "." + k; };
-  if (node.IsMap()) {
-    std::map<std::string, int> seen;  // key -> line (1-based)
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;
-      if (!key.IsScalar()) {
-        fail(join(KeyText(key)), key,
-             "keys must be plain names, got " + (key.IsNull() ? std::string("an empty key (~)")
-                                                               : KeyText(key)));
+//
+// An alias (`*a`) is the very node of its anchor (`&a`), so a document is a graph: ten anchors
+// of nine aliases each are 478 bytes and 9^10 nodes once expanded. Each distinct node is
+// therefore visited once (its keys checked at the first path that reaches it) and its size as
+// expanded is memoised; a value whose expanded size passes kMaxExpandedNodes, or an alias inside
+// its own anchor (a cycle), is refused, so that whatever reads the tree afterwards (the readers,
+// the metrics echo, a study's `--set` texts) walks a bounded number of nodes.
+// fail(key, node, what) reports.
+class KeyChecker {
+ public:
+  explicit KeyChecker(FailFn fail) : fail_(std::move(fail)) {}
+
+  // The node count of `node` with every alias expanded (at most kMaxExpandedNodes).
+  std::size_t Visit(const YAML::Node& node, const std::string& key) {
+    // yaml-cpp has no public node identity, but Scalar() returns a reference into the node's
+    // data, which an alias shares with its anchor (and any copy of a Node handle shares too).
+    const void* id = &node.Scalar();
+    const auto [it, fresh] = size_.emplace(id, kInProgress);
+    if (!fresh) {
+      if (it->second == kInProgress) {
+        fail_(key, node, "an alias refers to a node it is part of (an endless value)");
       }
-      const std::string k = key.Scalar();
-      const int line = key.Mark().line + 1;
-      const auto [pos, fresh] = seen.emplace(k, line);
-      if (!fresh) {
-        fail(join(k), key,
-             "duplicate key (first at line " + std::to_string(pos->second) + ")");
+      return it->second;
+    }
+    std::size_t size = 1;
+    auto add = [&](const YAML::Node& child, const std::string& child_key) {
+      size += Visit(child, child_key);
+      if (size > kMaxExpandedNodes) {
+        fail_(key, node,
+              "aliases (*name) expand this value to more than " +
+                  std::to_string(kMaxExpandedNodes) +
+                  " nodes, the limit (each alias counts as a copy of what its anchor names; "
+                  "a file of at most 1 MB without aliases has fewer)");
       }
-      CheckKeys(it->second, join(k), fail);
+    };
+    auto join = [&](const std::string& k) { return key.empty() ? k : key + "." + k; };
+    if (node.IsMap()) {
+      std::map<std::string, int> seen;  // key -> line (1-based)
+      for (auto i = node.begin(); i != node.end(); ++i) {
+        const YAML::Node k = i->first;
+        if (!k.IsScalar()) {
+          fail_(join(KeyText(k)), k,
+                "keys must be plain names, got " +
+                    (k.IsNull() ? std::string("an empty key (~)") : KeyText(k)));
+        }
+        const std::string name = k.Scalar();
+        const auto [pos, first] = seen.emplace(name, k.Mark().line + 1);
+        if (!first) {
+          fail_(join(name), k,
+                "duplicate key (first at line " + std::to_string(pos->second) + ")");
+        }
+        add(k, join(name));
+        add(i->second, join(name));
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        add(node[i], key + "[" + std::to_string(i) + "]");
+      }
     }
-  } else if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      CheckKeys(node[i], prefix + "[" + std::to_string(i) + "]", fail);
-    }
+    size_[id] = size;
+    return size;
   }
+
+ private:
+  static constexpr std::size_t kInProgress = ~std::size_t{0};
+  FailFn fail_;
+  std::unordered_map<const void*, std::size_t> size_;
+};
+
+void CheckKeys(const YAML::Node& node, const std::string& prefix, const FailFn& fail) {
+  KeyChecker(fail).Visit(node, prefix);
 }
 
 }  // namespace

@@ -24,6 +24,11 @@ namespace quadsim {
 
 // Limits of the input files (apps/scenarios/README.md, apps/studies/README.md).
 constexpr std::size_t kMaxInputBytes = 1 << 20;  // 1 MB per scenario, study or gains file
+// Nodes of a file (or of one --set value) counted with every alias (*name) expanded to a copy of
+// its anchor's value. A file of kMaxInputBytes without aliases has fewer (a node takes at least
+// two bytes: a value and a separator), so only aliases reach it: the readers, the metrics echo
+// and a study's flights then walk a bounded tree.
+constexpr std::size_t kMaxExpandedNodes = 1000000;
 
 // The whole text of an input file: a regular file (a named pipe or a folder is refused without
 // waiting on it) of at most `max_bytes`. Throws InputError "PATH:0: key '(file)': problem".

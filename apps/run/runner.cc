@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "apps/io/input_reader.h"
 #include "apps/run/model_cache.h"
 #include "apps/run/video_module.h"
 #include "controller/control/flight_loop.h"
@@ -149,16 +150,25 @@ void AdviseHugePages(void* p, std::size_t bytes) {
 #endif
 }
 
-// YAML (the resolved scenario) as JSON: numbers and booleans typed, the rest strings.
-nlohmann::json YamlToJson(const YAML::Node& n) {
+// Thrown by YamlToJson past its node budget.
+struct EchoTooLarge {};
+
+// YAML (the resolved scenario) as JSON: numbers and booleans typed, the rest strings. JSON has
+// no aliases, so every alias becomes a copy: at most `*budget` nodes are written (the reader
+// bounds a scenario's expanded size by the same kMaxExpandedNodes), else EchoTooLarge.
+nlohmann::json YamlToJson(const YAML::Node& n, std::size_t* budget) {
+  if (*budget == 0) throw EchoTooLarge{};
+  --*budget;
   if (n.IsMap()) {
     nlohmann::json j = nlohmann::json::object();
-    for (auto it = n.begin(); it != n.end(); ++it) j[it->first.Scalar()] = YamlToJson(it->second);
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      j[it->first.Scalar()] = YamlToJson(it->second, budget);
+    }
     return j;
   }
   if (n.IsSequence()) {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto& e : n) j.push_back(YamlToJson(e));
+    for (const auto& e : n) j.push_back(YamlToJson(e, budget));
     return j;
   }
   if (n.IsScalar()) {
@@ -339,9 +349,12 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   if (!report.overrides.empty()) j["overrides"] = report.overrides;
   nlohmann::json echo;
   try {
-    echo = YamlToJson(YAML::Load(s.resolved_yaml));
+    std::size_t budget = kMaxExpandedNodes;
+    echo = YamlToJson(YAML::Load(s.resolved_yaml), &budget);
   } catch (const YAML::Exception&) {
     echo = s.resolved_yaml;
+  } catch (const EchoTooLarge&) {
+    echo = s.resolved_yaml;  // the YAML text, aliases kept
   }
   // The echo says the frame body mass flown also when the model set it (no `mass` key).
   if (echo.is_object() && !echo.contains("mass")) echo["mass"] = body_mass;

@@ -50,7 +50,7 @@ struct Case {
   std::string text;
   // Extra files in the same folder: "name=text" pairs; text "@fifo" makes a named pipe.
   std::vector<std::string> files;
-  const char* extra;  // extra arguments
+  std::string extra;  // extra arguments
   const char* file;   // the file the message must name (relative to the folder; "" = bad.yaml)
   const char* where;  // ":LINE:" (or ": --set ...")
   const char* key;    // the key the message must name
@@ -68,6 +68,29 @@ std::string Big(std::size_t bytes) {
 std::string Sweep(const std::string& rest) { return std::string(kSweepHead) + rest; }
 std::string Tune(const std::string& rest) { return std::string(kTuneHead) + rest; }
 const std::string kScn = std::string("scn.yaml=") + kScenario;
+
+// Ten nested anchors of nine aliases each (issue 21 item 1): 421 bytes, 9^10 nodes expanded.
+// The key check walked every alias as if expanded and spun for ever (each case below is killed
+// after 60 s by Quadsim(), so a hang fails it); an alias inside its own anchor crashed.
+std::string AliasBomb(const std::string& indent = "") {
+  std::string s = indent + "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'j'; ++c) {
+    s += indent + c + ": &" + c + " [";
+    for (int i = 0; i < 9; ++i) s += std::string(i ? ", " : "") + "*" + char(c - 1);
+    s += "]\n";
+  }
+  return s;
+}
+// The same as one flow map, for --set and one-line values.
+std::string AliasBombFlow() {
+  std::string s = "{a: &a [x, x, x, x, x, x, x, x, x]";
+  for (char c = 'b'; c <= 'j'; ++c) {
+    s += std::string(", ") + c + ": &" + c + " [";
+    for (int i = 0; i < 9; ++i) s += std::string(i ? ", " : "") + "*" + char(c - 1);
+    s += "]";
+  }
+  return s + "}";
+}
 
 const char* kIncludeModel =
     "<mujoco model=\"inc\">\n  <include file=\"part.xml\"/>\n  <worldbody/>\n</mujoco>\n";
@@ -127,6 +150,26 @@ std::vector<Case> Cases() {
       {"file_too_large", "run", Big(1100000), {}, "", "", ":0:", "(file)", "1 MB"},
       {"deep_nesting", "run", "a: " + std::string(2000, '[') + std::string(2000, ']') + "\n", {},
        "", "", ":1:", "", ""},
+      // ---- issue 21 item 1: aliases are visited once and bounded as expanded (9^7 > 1e6 at g)
+      {"alias_bomb", "run", "duration: 1\nx:\n" + AliasBomb("  "), {}, "", "", ":9:", "x.g",
+       "aliases"},
+      {"alias_bomb_set", "run", kScenario, {}, "--set " + Q("x=" + AliasBombFlow()), "",
+       ": --set x=", "x.g", "aliases"},
+      {"alias_bomb_in_a_known_key", "run", "trajectory:\n  type: circle\n  radius:\n" +
+       AliasBomb("    "), {}, "", "", ":10:", "trajectory.radius.g", "1000000 nodes"},
+      {"alias_cycle", "run", "duration: 1\nx: &x [1, *x]\n", {}, "", "", ":2:", "x[1]", "endless"},
+      {"alias_cycle_map", "run", "duration: 1\nx: &x {y: *x}\n", {}, "", "", ":2:", "x.y",
+       "endless"},
+      {"sweep_alias_bomb", "sweep", Sweep("set:\n" + AliasBomb("  ")), {kScn}, "", "", ":11:",
+       "set.g", "aliases"},
+      {"sweep_base_alias_bomb", "sweep", Sweep(""), {"scn.yaml=duration: 1\n" + AliasBomb()}, "",
+       "scn.yaml", ":8:", "g", "aliases"},
+      {"sweep_alias_bomb_set", "sweep", Sweep(""), {kScn}, "--set " + Q("x=" + AliasBombFlow()),
+       "", ": --set x=", "x.g", "aliases"},
+      {"tune_alias_bomb", "tune", Tune("x:\n" + AliasBomb("  ")), {kScn}, "", "", ":14:", "x.g",
+       "aliases"},
+      {"gains_alias_bomb", "run", "gains: g.yaml\n", {"g.yaml=" + AliasBomb()}, "", "g.yaml",
+       ":7:", "g", "aliases"},
       // ---- terminal control bytes from the input are escaped, never echoed raw
       {"escape_in_key", "run", "dura\x1b[31mtion: 1\n", {}, "", "", ":1:", "dura\\x1b[31mtion", ""},
       {"escape_in_value", "run", "controller: \"\x1b]0;owned\x07\"\n", {}, "", "", ":1:",

@@ -154,3 +154,50 @@ def test_bad_input_raises_input_error(scenarios):
         quadsim.load_scenario(os.path.join(scenarios, "circle.yaml"), ["duration=-1"])
     with pytest.raises(ValueError):
         quadsim.Env(quadsim.load_scenario(os.path.join(scenarios, "circle.yaml")), action="x")
+
+
+def alias_bomb(indent=""):
+    """Ten nested anchors of nine aliases each: 421 bytes, 9^10 nodes once expanded."""
+    lines = [indent + "a: &a [x, x, x, x, x, x, x, x, x]"]
+    for prev, name in zip("abcdefghi", "bcdefghij"):
+        lines.append(indent + name + ": &" + name + " [" + ", ".join(["*" + prev] * 9) + "]")
+    return "\n".join(lines) + "\n"
+
+
+def run_child(code, *args):
+    """Runs `code` in a fresh interpreter killed after 60 s (load_scenario holds the GIL, so a
+    hang cannot be interrupted from this process): a hang fails the test, never blocks it."""
+    import sys
+    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                          timeout=60)
+
+
+ALIAS_CHILD = """
+import sys, quadsim
+try:
+    if sys.argv[1] == "sweep":
+        quadsim.sweep(sys.argv[2], threads=1)
+    else:
+        quadsim.load_scenario(sys.argv[2], sys.argv[3:])
+except quadsim.InputError as e:
+    print(e)
+    sys.exit(2)
+"""
+
+
+def test_an_alias_bomb_is_refused_not_expanded(tmp_path, scenarios):
+    # issue 21 item 1: the key check expanded every alias and spun for ever, holding the GIL
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text("duration: 1\nx:\n" + alias_bomb("  "))
+    r = run_child(ALIAS_CHILD, "load", str(bomb))
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "bomb.yaml:9: key 'x.g': aliases" in r.stdout
+    flow = "{" + alias_bomb().strip().replace("\n", ", ") + "}"
+    r = run_child(ALIAS_CHILD, "load", os.path.join(scenarios, "setpoint.yaml"), "x=" + flow)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "key 'x.g': aliases" in r.stdout
+    study = tmp_path / "sweep.yaml"
+    study.write_text("base: bomb.yaml\nplant: analytic\n")
+    r = run_child(ALIAS_CHILD, "sweep", str(study))
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "bomb.yaml:9: key 'x.g': aliases" in r.stdout
