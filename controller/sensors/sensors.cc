@@ -11,7 +11,9 @@ constexpr double kPi = 3.14159265358979323846;
 // x within 1e-9 (relative) of a whole number.
 bool Whole(double x) { return std::abs(x - std::round(x)) <= 1e-9 * std::max(1.0, x); }
 
-std::string Check(const SensorChannel& c, double dt) {
+}  // namespace
+
+std::string ValidateSensorChannel(const SensorChannel& c, double dt) {
   std::ostringstream os;
   if (!std::isfinite(c.rate) || c.rate < 0) {
     os << "rate: must be >= 0 Hz (0: every step), got " << c.rate;
@@ -43,8 +45,6 @@ std::string Check(const SensorChannel& c, double dt) {
   }
   return os.str();
 }
-
-}  // namespace
 
 bool SensorChannel::Exact() const {
   return (noise.array() == 0).all() && (bias.array() == 0).all() &&
@@ -114,7 +114,7 @@ bool SensorPreset(const std::string& name, SensorConfig* out) {
 
 std::string ValidateSensorConfig(const SensorConfig& config, double dt) {
   for (int ch = 0; ch < kNumSensorChannels; ++ch) {
-    const std::string e = Check(config.channel[ch], dt);
+    const std::string e = ValidateSensorChannel(config.channel[ch], dt);
     if (!e.empty()) return std::string(SensorChannelName(ch)) + "." + e;
   }
   return "";

@@ -45,6 +45,10 @@ const std::vector<std::string>& SensorPresetNames();
 // Sets *out (its seed unchanged) to the preset `name`; false for an unknown name.
 bool SensorPreset(const std::string& name, SensorConfig* out);
 
+// Checks one channel against the plant step dt [s]: "" or "<field>: what is wrong" (rate,
+// latency, noise, bias, random_walk; the raw sensors of controller/estimation/ reuse it).
+std::string ValidateSensorChannel(const SensorChannel& channel, double dt);
+
 // Checks `config` against the plant step dt [s]. Returns "" or a message naming the channel and
 // field ("position.rate: ...", "rates.latency: ...") and what is wrong.
 std::string ValidateSensorConfig(const SensorConfig& config, double dt);
