@@ -138,7 +138,7 @@ int RunCommand(const RunCliOptions& o) {
     const std::vector<std::string> lines = report.Lines();
     const bool terminal = !o.quiet && isatty(STDERR_FILENO);
     for (std::size_t i = 0; i < lines.size(); ++i) {
-      if (i < report.warnings.size() || terminal) {
+      if (i < report.WarningCount() || terminal) {
         std::fprintf(stderr, "quadsim: %s: %s\n", s.name.c_str(), lines[i].c_str());
       }
     }

@@ -641,6 +641,14 @@ Scenario ReadScenario(InputReader r) {
     InputReader i = r.Sub(init, "initial");
     s.initial.position = i.Vec3("position", s.initial.position);
     s.initial.euler = i.Vec3("euler", s.initial.euler);
+    // The ground is Z = 0 on both plants: the status rules' (docs/metrics.md) and the floor of
+    // models/scene.xml. A start below it "crashes" at t = 0, a result no one asked for.
+    if (s.initial.position.z() < 0.0) {
+      std::ostringstream os;
+      os << "Z = " << s.initial.position.z()
+         << " m is below the ground (Z = 0 m): the flight would end 'crashed' at t = 0";
+      i.Fail("position", init["position"], os.str());
+    }
     if (std::abs(s.initial.euler.y()) >= kPi / 2) {
       i.Fail("euler", init["euler"], "|theta| must be below pi/2");
     }

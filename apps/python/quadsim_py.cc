@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -78,7 +79,9 @@ py::dict VehicleDict(const Airframe& a) {
 // A Python object as a control law: law.compute(state, reference) returns four numbers, the
 // wrench [T, tau_phi, tau_theta, tau_psi] (law.output == "wrench", the default) or the squared
 // rotor speeds (law.output == "rotors"); optional law.reset() and law.commit(state, reference)
-// (once per step). Runs in the calling thread with the GIL held.
+// (once per step). Runs in the calling thread with the GIL held. A non-finite number in the
+// command ends the flight `diverged`, the reason naming the law (Fault), as for a law loaded
+// through the C ABI (controller/abi/quadsim_law.h, docs/own-law.md).
 class PythonController : public Controller {
  public:
   explicit PythonController(py::object law) : law_(std::move(law)) {
@@ -90,7 +93,13 @@ class PythonController : public Controller {
                                      : std::string("python");
   }
   void Reset() override {
+    fault_.clear();
     if (py::hasattr(law_, "reset")) law_.attr("reset")();
+  }
+  bool Fault(std::string* reason) const override {
+    if (fault_.empty()) return false;
+    if (reason != nullptr) *reason = fault_;
+    return true;
   }
   ControlOutput Compute(double t, const State& x, const Reference& r,
                         const Eigen::Vector4d& omega) const override {
@@ -110,7 +119,17 @@ class PythonController : public Controller {
     if (v.size() != 4) throw std::runtime_error("a Python law's compute must return 4 numbers");
     out.valid = true;
     for (double e : v) out.valid = out.valid && std::isfinite(e);
-    if (!out.valid) return out;  // zero and invalid: the loop never passes NaN to the plant
+    if (!out.valid) {  // zero and invalid: the loop never passes NaN to the plant
+      if (fault_.empty()) {
+        std::ostringstream os;
+        os.precision(10);
+        os << "Python law '" << Name() << "': compute returned a non-finite "
+           << (rotors_ ? "rotor command" : "wrench") << " [" << v[0] << ", " << v[1] << ", "
+           << v[2] << ", " << v[3] << "] at t = " << t << " s";
+        fault_ = os.str();
+      }
+      return out;
+    }
     if (rotors_) {
       out.rotors = true;
       out.squares = Eigen::Vector4d(v[0], v[1], v[2], v[3]);
@@ -128,6 +147,7 @@ class PythonController : public Controller {
  private:
   py::object law_;
   bool rotors_ = false;
+  mutable std::string fault_;  // the first non-finite command (empty: none); Reset clears it
 };
 
 // The action of the step-wise environment as a controller: the wrench or rotor squares it was

@@ -221,6 +221,7 @@ AirframeReport MakeAirframeReport(const Scenario& s, const QuadModel& flown,
   if (s.mass) {
     rep.overrides["mass"] = {{"model", BodyMass(*CachedModel(s.model))}, {"flown", BodyMass(flown)}};
   }
+  if (const std::string w = StageSwitchingWarning(s); !w.empty()) rep.flight_warnings.push_back(w);
   return rep;
 }
 
@@ -345,6 +346,12 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   j["setup_time"] = r.setup_time;
   j["frames"] = r.frames;
   if (!report.warnings.empty()) j["airframe_warnings"] = report.warnings;
+  if (report.WarningCount() > 0) {  // every warning of the run, the airframe's first
+    nlohmann::json all = nlohmann::json::array();
+    for (const std::string& w : report.warnings) all.push_back(w);
+    for (const std::string& w : report.flight_warnings) all.push_back(w);
+    j["warnings"] = all;
+  }
   if (!s.mismatch.IsNone()) j["mismatch"] = MismatchJson(s.mismatch, plant, believed);
   if (!report.overrides.empty()) j["overrides"] = report.overrides;
   nlohmann::json echo;
@@ -521,9 +528,26 @@ void ValidateScenario(const Scenario& s) {
   std::unique_ptr<AirField> air = MakeAir(s);
 }
 
+std::string StageSwitchingWarning(const Scenario& s) {
+  if (s.control_rate != 0.0 || s.law || s.make_controller || s.integrator != "rk4") return "";
+  if (s.gains.law() == ControlLaw::kBsc) return "";  // no switching term
+  std::string loops;
+  for (int c = 0; c < 6; ++c) {
+    if (s.gains.switching[c].type != SwitchingType::kSign) continue;
+    loops += (loops.empty() ? "" : ", ") + std::string(ChannelSuffix(c));
+  }
+  if (loops.empty()) return "";
+  return "control_rate: stage with sign() in the " + loops +
+         " loop(s) on RK4: the law switches between the integrator's stages, which biases the "
+         "logged body rates p, q, r (the set point's level hover, still to 1e-12 rad, logs "
+         "p = -0.016 rad/s at dt = 1 ms, first order in dt; docs/control.md, \"Stage timing and "
+         "sign()\"); control_rate: 1000 or sat/tanh switching avoids it";
+}
+
 std::vector<std::string> AirframeReport::Lines() const {
   std::vector<std::string> lines;
   for (const std::string& w : warnings) lines.push_back("warning: " + w);
+  for (const std::string& w : flight_warnings) lines.push_back("warning: " + w);
   for (const auto& [key, v] : overrides.items()) {
     std::ostringstream os;
     os << "the scenario overrides the model's " << key << ": " << v["model"].dump() << " in the model, "

@@ -106,10 +106,21 @@ void ValidateScenario(const Scenario& scenario);
 // model value the scenario or --set overrides, with the model's and the flown value.
 struct AirframeReport {
   std::vector<std::string> warnings;
+  // What the numbers of the flight inherit from how it is flown (not the airframe): today a
+  // switching law at stage timing (StageSwitchingWarning). metrics.json `warnings` lists these
+  // after the airframe's.
+  std::vector<std::string> flight_warnings;
   nlohmann::json overrides = nlohmann::json::object();  // key -> {model, flown}
-  // One line per warning and override, for the run summary.
+  // One line per warning (the airframe's, then the flight's) and override, for the run summary;
+  // the first WarningCount() lines are the warnings.
   std::vector<std::string> Lines() const;
+  std::size_t WarningCount() const { return warnings.size() + flight_warnings.size(); }
 };
+// "" unless a built-in law with sign() in some loop (bsmc, smc) flies at control_rate: stage on
+// RK4; then the warning that the law switches between the integrator's stages, which biases the
+// logged body rates (docs/control.md, "Stage timing and sign()"). A loaded or Python law is not
+// inspected.
+std::string StageSwitchingWarning(const Scenario& scenario);
 // The report of a scenario (builds its model and flight loop; throws ScenarioError like
 // ValidateScenario).
 AirframeReport CheckAirframe(const Scenario& scenario);

@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -359,6 +360,50 @@ void RenderAtomic(const std::string& path, const std::vector<std::string>& data_
 
 }  // namespace
 
+std::vector<std::size_t> DistinctReferences(const std::vector<OverlayCurve>& curves,
+                                            const std::vector<std::string>& columns) {
+  auto same = [&](const TimeSeries& a, const TimeSeries& b) {
+    if (a.rows() != b.rows()) return false;
+    for (const std::string& name : columns) {
+      const int ca = a.Index(name), cb = b.Index(name);
+      if (ca < 0 || cb < 0) return ca == cb;
+      for (std::size_t r = 0; r < a.rows(); ++r) {
+        if (a.At(r, ca) != b.At(r, cb)) return false;
+      }
+    }
+    return true;
+  };
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    bool seen = false;
+    for (std::size_t j : out) seen = seen || same(*curves[j].trace, *curves[i].trace);
+    if (!seen) out.push_back(i);
+  }
+  return out;
+}
+
+namespace {
+
+// The dashed reference curves of an overlay: one black 'reference' when all curves share it,
+// else one per distinct reference in its curve's colour. `using` is the data columns' spec.
+std::string ReferenceCurves(const std::vector<std::string>& files,
+                            const std::vector<OverlayCurve>& curves,
+                            const std::vector<std::size_t>& distinct,
+                            const std::function<std::string(std::size_t)>& using_cols) {
+  std::ostringstream os;
+  for (std::size_t n = 0; n < distinct.size(); ++n) {
+    const std::size_t i = distinct[n];
+    os << (n == 0 ? "" : ", ") << Quote(files[i]) << " using " << using_cols(i)
+       << " with lines lw 2 dt 2 lc rgb '" << (distinct.size() == 1 ? "black" : Colour(i))
+       << "' title "
+       << Quote(distinct.size() == 1 ? std::string("reference")
+                                     : "reference, " + EscapeEnhanced(curves[i].title));
+  }
+  return os.str();
+}
+
+}  // namespace
+
 void WriteOverlayFigure(const std::string& path, const std::string& title,
                         const std::vector<OverlayCurve>& curves,
                         const std::vector<OverlayPanel>& panels, double t0, double t1) {
@@ -383,8 +428,8 @@ void WriteOverlayFigure(const std::string& path, const std::string& title,
          << "plot ";
     bool first = true;
     if (!panel.reference.empty()) {
-      body << Quote(files[0]) << " using 1:" << col(0, panel.reference)
-           << " with lines lw 2 dt 2 lc rgb 'black' title 'reference'";
+      body << ReferenceCurves(files, curves, DistinctReferences(curves, {panel.reference}),
+                              [&](std::size_t i) { return "1:" + col(i, panel.reference); });
       first = false;
     }
     for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -415,8 +460,9 @@ void WritePath3dFigure(const std::string& path, const std::string& title,
   body << "set title " << Quote(EscapeEnhanced(title)) << "\n"
        << "set xlabel 'X [m]'\nset ylabel 'Y [m]'\nset zlabel 'Z [m]' rotate parallel\n"
        << "set view 60,30\nset ticslevel 0\n"
-       << "splot " << Quote(files[0]) << " using " << cols(0, "x_des", "y_des", "z_des")
-       << " with lines lw 2 dt 2 lc rgb 'black' title 'reference'";
+       << "splot "
+       << ReferenceCurves(files, curves, DistinctReferences(curves, {"x_des", "y_des", "z_des"}),
+                          [&](std::size_t i) { return cols(i, "x_des", "y_des", "z_des"); });
   for (std::size_t i = 0; i < curves.size(); ++i) {
     body << ", " << Quote(files[i]) << " using " << cols(i, "x", "y", "z")
          << " with lines lw 1.5 lc rgb '" << Colour(i) << "' title "

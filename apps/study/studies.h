@@ -105,13 +105,21 @@ struct OverlayCurve {
   const TimeSeries* trace;  // TraceColumns() (or any series with the named columns)
 };
 
-// A panel: the column plotted for every curve, and optionally the reference column drawn once
-// (from the first curve) dashed in black.
+// A panel: the column plotted for every curve, and optionally the reference column, dashed: once
+// in black when every curve has the same reference, else each distinct one in the colour of the
+// first curve that has it (DistinctReferences).
 struct OverlayPanel {
   std::string ylabel;
   std::string column;
   std::string reference;  // "" for none
 };
+
+// The curves whose reference (the named columns, every row) an overlay draws: the first curve,
+// then each curve whose reference differs from those of all the curves before it (a swept key
+// that moves the reference, e.g. trajectory.z, gives one per value). Bit-for-bit comparison:
+// equal references come from the same trajectory evaluated at the same times.
+std::vector<std::size_t> DistinctReferences(const std::vector<OverlayCurve>& curves,
+                                            const std::vector<std::string>& columns);
 
 // Writes one PNG with one panel per row (time on the x axis), every curve in every panel.
 // x_range: [t0, t1] to zoom (t1 <= t0: whole run). Throws OutputError when gnuplot fails.

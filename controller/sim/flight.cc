@@ -149,6 +149,33 @@ class HeldStages : public StageControl {
   bool varies_ = false;
 };
 
+// The time of sample k as logged: k dt rounded to dt's decimal resolution, the double nearest
+// the decimal k dt when dt has at most 9 significant decimals (dt = 5e-3: k 5 / 1000, an exact
+// numerator, so sample 9999 is 49.995 where 9999 * 0.005 gives 49.995000000000005); else k dt.
+// The flight itself keeps t_k = k * dt (no drift, and a changed time would move every
+// sign()-switching flight's outputs): the two differ by at most a rounding of t.
+class SampleClock {
+ public:
+  explicit SampleClock(double dt) : dt_(dt) {
+    double scale = 1.0;
+    for (int n = 0; n <= 15; ++n, scale *= 10.0) {
+      const double m = std::round(dt * scale);
+      if (m >= 1.0 && m <= 1e9 && std::abs(dt * scale - m) <= 1e-6) {
+        num_ = m;
+        den_ = scale;
+        return;
+      }
+    }
+  }
+  double At(long long k) const {
+    const double n = static_cast<double>(k) * num_;  // exact below 2^53
+    return den_ > 0.0 && n < 9007199254740992.0 ? n / den_ : static_cast<double>(k) * dt_;
+  }
+
+ private:
+  double dt_, num_ = 0.0, den_ = 0.0;
+};
+
 std::string Seconds(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -236,14 +263,28 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
   double plant_time = NAN;
   std::string plant_reason;
   FlightSample sample;
+  const SampleClock clock(spec.dt);
+  // the controller's output: invalid at every sample since (NaN: valid at the last sample), and
+  // whether it ever was valid
+  double invalid_since = NAN;
+  bool ever_valid = false;
   for (long long k = 0; k <= n_steps; ++k) {
     const double t = static_cast<double>(k) * spec.dt;  // no drift from repeated addition
-    sample.t = t;
+    // The final sample (k = N > 0) closes step N - 1 and holds its command: `sample` still has
+    // that step's command columns, saturation and (ideal) effective rotor speeds; only the
+    // state, the time, the reference and the law's state-dependent columns are new.
+    const bool closing = k == n_steps && n_steps > 0;
+    const Eigen::Vector4d closed_omega = sample.omega;
+    sample.t = clock.At(k);
     sample.x = plant->state();
     sample.omega = plant->rotor_speeds();
     sample.measured =
         spec.sensor != nullptr ? spec.sensor->Measure(k, t, sample.x) : sample.x;
-    if (sampled) {
+    if (sampled && closing) {
+      // no step follows: no sample instant, nothing applies; the held evaluation of step N - 1
+      sample.log.t = t;
+      sample.log.ref = loop->trajectory().At(t);
+    } else if (sampled) {
       if (k % period == 0) {  // a sample instant: the law once, on what the controller reads
         if (k < n_steps) loop->CommitStep(t, sample.measured, sample.omega);
         FlightLog eval;
@@ -286,34 +327,65 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
       ++out.steps;
       if (plant_status == FlightStatus::kOk && loop->controller().Fault(&plant_reason)) {
         plant_status = FlightStatus::kDiverged;  // a loaded law's command: a result, no crash
-        plant_time = t;
+        plant_time = sample.t;
       }
-    } else if (sampled) {
-      sample.log.u = loop->Actuate(applied, sample.omega).u;
-    } else {
+    } else if (closing && !sampled) {
+      // the evaluation at the row's state for its reference, desired angles and sliding
+      // variables (as every row's first stage); the command columns stay step N - 1's
+      FlightLog at_end;
+      loop->Compute(t, sample.x, sample.omega, &at_end);
+      sample.log.t = at_end.t;
+      sample.log.ref = at_end.ref;
+      sample.log.euler_des = at_end.euler_des;
+      sample.log.sliding = at_end.sliding;
+      sample.log.sliding_att = at_end.sliding_att;
+    } else if (!closing) {  // a flight of no step (N = 0): its one evaluation
       loop->Compute(t, sample.x, sample.omega, &sample.log);
     }
-    if (sampled || k == n_steps) {  // one evaluation for the whole step
+    if ((sampled && !closing) || n_steps == 0) {  // one evaluation for the whole step
       sample.saturated = SaturationFlags(sample.log.squares, s_max, &sample.saturated_any);
     }
-    if (ideal) {
+    if (ideal && closing) {
+      sample.omega = closed_omega;  // step N - 1's effective rotor speeds
+    } else if (ideal) {
       if (!have_positive) {
         for (int i = 0; i < 4; ++i) positive[i] = sample.log.u[i] > 0.0 ? sample.log.u[i] : 0.0;
       }
       sample.omega = positive.cwiseSqrt();
     }
     metrics.Add(sample);
+    if (sample.log.valid) {
+      invalid_since = NAN;
+      ever_valid = true;
+    } else if (std::isnan(invalid_since)) {
+      invalid_since = sample.t;
+    }
     if (plant_status == FlightStatus::kOk) {
       if (plant->Unstable(&plant_reason)) {
         plant_status = FlightStatus::kDiverged;
-        plant_time = t;
+        plant_time = sample.t;
       } else if (plant->battery() != nullptr && plant->battery()->Depleted(&plant_reason)) {
         plant_status = FlightStatus::kBatteryDepleted;  // the supply at t, below its cutoff
-        plant_time = t;
+        plant_time = sample.t;
+      } else if (!std::isnan(invalid_since) &&
+                 (sample.t - invalid_since >= mc.invalid_time - 0.5 * spec.dt ||
+                  (k == n_steps && !ever_valid))) {
+        // no law is flying it: the command is the controller's fallback (docs/control.md)
+        plant_status = FlightStatus::kDiverged;
+        plant_time = sample.t;
+        std::ostringstream os;
+        os.precision(10);
+        if (ever_valid || sample.t - invalid_since >= mc.invalid_time - 0.5 * spec.dt) {
+          os << "the controller's output was invalid at every sample for " << mc.invalid_time
+             << " s (since t = " << invalid_since << " s)";
+        } else {
+          os << "the controller's output was never valid";
+        }
+        plant_reason = os.str();
       } else if (sample.x.p_W.z() < -mc.lift_off_height &&
                  metrics.status() == FlightStatus::kOk) {
         plant_status = FlightStatus::kCrashed;
-        plant_time = t;
+        plant_time = sample.t;
         plant_reason = "sank below the ground (Z < -0.05 m) without lifting off";
       }
     }
@@ -321,7 +393,7 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
                       metrics.status() != FlightStatus::kOk ||
                       (spec.cancel != nullptr && spec.cancel->load());
     const bool last = stop || k == n_steps;
-    out.t_end = t;
+    out.t_end = sample.t;
     for (FlightObserver* o : observers) o->OnSample(sample, k, last);
     if (last) break;
   }

@@ -6,13 +6,15 @@
 //   reads at t_k (spec.sensor->Measure(k, t_k, x_k), or x_k without a sensor)
 //   control_rate = 0 ("stage", the thesis setting): k < N: loop.CommitStep(t_k, x_k, omega_k);
 //          plant.Step(t_k, dt) with loop.Compute at every integrator stage on the stage's (true)
-//          state; the sample's log: see Logs below. k = N: a first-stage evaluation at
-//          (t_N, x_N) without commit.
+//          state; the sample's log: see Logs below. k = N: an evaluation at (t_N, x_N)
+//          without commit, for the final sample's reference, desired angles and sliding
+//          variables only (its command columns: see Logs).
 //   control_rate = f > 0 (a sampled controller, period P = round(1 / (f dt)) steps, a whole
-//          number): at the sample instants k = 0, P, 2P, ... the law is evaluated once on m_k
-//          (k < N: after loop.CommitStep(t_k, m_k, omega_k)); its output is applied from step
-//          k + L (L = round(control_delay / dt) steps, a whole number) and held, zero-order,
-//          over every integrator stage of every step until the next applied output. Held is
+//          number): at the sample instants k = 0, P, 2P, ... < N the law is evaluated once on
+//          m_k, after loop.CommitStep(t_k, m_k, omega_k) (none at k = N: no step follows); its
+//          output is applied from step k + L (L = round(control_delay / dt) steps, a whole
+//          number) and held, zero-order, over every integrator stage of every step until the
+//          next applied output. Held is
 //          the law's evaluation (T, tau, the squares, Omega_des); the actuator command is
 //          loop.Actuate at each stage: ideal u = the held squares (constant over the stages);
 //          bldc the ESC's speed loop from the held Omega_des and the stage's true rotor speeds
@@ -32,13 +34,22 @@
 // the effective ones, sqrt(sum_s b_s max(u_s, 0)) (in bldc: the motor state at t_k).
 // FlightSample::saturated: per rotor the weight of the stages that asked for Omega^2 < 0 or
 // Omega > Omega_max of the plant (the metrics' time_saturated integrates it). The final sample
-// (k = N, no step) is its one evaluation.
+// (k = N, no step follows) closes step N - 1 and holds its command: T, tau, the squares,
+// Omega_des, u, valid, saturated and (ideal) the rotor speeds are step N - 1's, exactly; its
+// state, t and reference are t_N's, and with stage evaluation its desired angles and sliding
+// variables the evaluation at x_N (as every sample's first stage); with a rate they are the held
+// evaluation's. (A fresh evaluation there is a first-stage sample, which under sign() switching
+// is not what any step received: the spike issue 20 found at the right edge of every figure.)
 //
 // Status rules (in this one place, docs/metrics.md): the metrics' rules (non-finite state,
 // runaway, tilt, Z < 0 after lift-off); the plant reporting itself unstable (diverged); the
-// plant's battery below its cutoff at the step's start (battery_depleted); sinking below
+// plant's battery below its cutoff at the step's start (battery_depleted); the controller's
+// output invalid at every sample for MetricsConfig::invalid_time (1 s), or at every sample of a
+// shorter flight (diverged: no law flies it, only the fallback); a law's Fault (a loaded or
+// Python law's non-finite command: diverged, the reason naming the law); sinking below
 // Z = -0.05 m without having lifted off (crashed: it cannot carry its weight). The first non-ok
-// status ends the flight; its sample is the last one observed.
+// status ends the flight; its sample is the last one observed. A sample's time (t, t_end,
+// status_time) is k dt as a decimal (SampleClock in flight.cc).
 #ifndef QUADSIM_CONTROLLER_SIM_FLIGHT_H_
 #define QUADSIM_CONTROLLER_SIM_FLIGHT_H_
 

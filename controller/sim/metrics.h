@@ -41,6 +41,11 @@ struct MetricsConfig {
   double runaway_position = 1e3;    // m, |p| beyond this is "diverged"
   double tilt_limit = 1.5;          // rad, |phi| or |theta| beyond this is "diverged"
   double lift_off_height = 0.05;    // m, Z above this counts as lift-off
+  // s: the controller's output invalid at every sample for this long (or at every sample of a
+  // shorter flight) is "diverged" (the flight engine's rule, controller/sim/flight.h). 1 s: five
+  // times the longest invalid span of a shipped flight (0.20 s, the negative-thrust phase of
+  // wind.yaml's take-off; docs/metrics.md).
+  double invalid_time = 1.0;
   double settling_band = 0.02;      // fraction of the step size (2 %)
   double rise_low = 0.1, rise_high = 0.9;  // fractions of the step size (10-90 %)
   double omega_max = 400.0 * 3.14159265358979323846;  // rad/s, rotor saturation level

@@ -77,11 +77,13 @@ TEST(Airframes, AMassOverrideIsReportedWithModelAndFlownValue) {
   ASSERT_TRUE(r.metrics.contains("overrides"));
   EXPECT_EQ(r.metrics["overrides"]["mass"]["model"].get<double>(), 2.5);
   EXPECT_EQ(r.metrics["overrides"]["mass"]["flown"].get<double>(), 3.0);
+  // the lines: the warning of the set point's sign() at stage timing, then the override
   const std::vector<std::string> lines =
       CheckAirframe(LoadScenario(setpoint, {"model=" + model, "mass=3"})).Lines();
-  ASSERT_EQ(lines.size(), 1u);
-  EXPECT_NE(lines[0].find("overrides the model's mass: 2.5 in the model, 3"), std::string::npos)
-      << lines[0];
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].rfind("warning: control_rate: stage with sign()", 0), 0u) << lines[0];
+  EXPECT_NE(lines[1].find("overrides the model's mass: 2.5 in the model, 3"), std::string::npos)
+      << lines[1];
 }
 
 // GIVEN the thesis model at 25 kg (T/W = 188.5 / 245.25 = 0.77) WHEN flown THEN the report says

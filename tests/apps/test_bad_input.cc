@@ -113,6 +113,11 @@ std::vector<Case> Cases() {
       {"negative_mass", "run", "mass: -1\n", {}, "", "", ":1:", "mass", ""},
       {"odd_width", "run", "video:\n  width: 641\n", {}, "", "", ":2:", "video.width", "even"},
       {"theta_limit", "run", "initial: {euler: [0, 2, 0]}\n", {}, "", "", ":1:", "initial.euler", ""},
+      // a start below the ground (Z = 0 on both plants) would end "crashed" at t = 0
+      {"below_ground", "run", "duration: 1\ninitial:\n  position: [0, 0, -0.06]\n", {}, "", "",
+       ":3:", "initial.position", "below the ground"},
+      {"below_ground_set", "run", "duration: 1\n", {}, "--set initial.position=[0,0,-0.01]", "",
+       ": --set initial.position=[0,0,-0.01]", "initial.position", "below the ground"},
       {"steps_decreasing", "run",
        "wind:\n  type: steps\n  steps:\n    - {t: 1, value: [0, 0, 1]}\n    - {t: 0.5, value: [0, 0, 1]}\n",
        {}, "", "", ":5:", "wind.steps[1].t", "increase"},

@@ -70,8 +70,13 @@ TEST(Cli, ShortRunWritesTheSpecContract) {
   const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video --out " + Q(out) +
                            " --set duration=1.5 --set mass=2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Not a terminal: no progress or summary on stderr, and no libx264/libav chatter.
-  EXPECT_EQ(r.output, "");
+  // Not a terminal: no progress or summary on stderr, and no libx264/libav chatter; only the
+  // run's warnings, always printed (the set point's sign() at stage timing, docs/control.md).
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_EQ(line.rfind("quadsim: setpoint: warning: control_rate: stage with sign()", 0), 0u)
+        << line;
+  }
 
   // timeseries.csv: the docs/contracts.md columns, 1 kHz rows by default (dt 1e-3): 1501 rows.
   std::ifstream csv(out + "/timeseries.csv");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -320,6 +321,55 @@ TEST_F(MonteCarloTest, TablesIdenticalForOneAndTwoThreads) {
   EXPECT_NE(ReadAll(d1 + "/montecarlo.md").find("Hyndman & Fan definition 7"), std::string::npos);
 }
 
+// GIVEN a Monte-Carlo cell whose flights end differently (the mass drawn in [1, 40] kg: above
+// the rotors' 19.2 kg of lift the vehicle sinks and ends "crashed") WHEN its tables are written
+// THEN montecarlo.csv's ok is the number of runs.csv rows of the cell with status ok, and
+// ok_fraction = ok / flights exactly as printed (10 significant digits); the cell is mixed
+// (0 < ok < flights), so a fraction of 0 or 1 cannot pass.
+TEST_F(MonteCarloTest, OkFractionIsTheShareOfOkFlights) {
+  const SweepSpec spec = Parse("base: " + ScenarioDir() + "/setpoint.yaml\n"
+                               "set: {duration: 0.5}\n"
+                               "plant: analytic\n"
+                               "montecarlo:\n"
+                               "  samples: 8\n"
+                               "  seed: 3\n"
+                               "  draw:\n"
+                               "    mass: {uniform: [1, 40]}\n");
+  const std::vector<SweepRun> runs = RunSweep(spec, 2);
+  ASSERT_EQ(runs.size(), 8u);
+  const std::string d = (dir_ / "mixed").string();
+  PrepareOutputDir(d);
+  WriteSweepOutputs(d, spec, runs);
+  std::istringstream csv(ReadAll(d + "/runs.csv"));
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> head = SplitCsvLine(line);
+  const auto status_col = std::find(head.begin(), head.end(), "status") - head.begin();
+  long long ok = 0, rows = 0;
+  while (std::getline(csv, line)) {
+    ok += SplitCsvLine(line)[status_col] == "ok" ? 1 : 0;
+    ++rows;
+  }
+  ASSERT_EQ(rows, 8);
+  ASSERT_GT(ok, 0);
+  ASSERT_LT(ok, 8);
+  std::istringstream mc(ReadAll(d + "/montecarlo.csv"));
+  std::getline(mc, line);
+  const std::vector<std::string> mhead = SplitCsvLine(line);
+  auto col = [&](const char* name) {
+    return std::find(mhead.begin(), mhead.end(), name) - mhead.begin();
+  };
+  std::getline(mc, line);
+  const std::vector<std::string> cell = SplitCsvLine(line);
+  EXPECT_EQ(cell[col("flights")], "8");
+  EXPECT_EQ(cell[col("ok")], std::to_string(ok));
+  char expect[32];
+  std::snprintf(expect, sizeof expect, "%.10g", static_cast<double>(ok) / 8.0);
+  EXPECT_EQ(cell[col("ok_fraction")], expect) << line;
+  std::printf("[ montecarlo ] %lld of 8 flights ok, ok_fraction %s\n", ok,
+              cell[col("ok_fraction")].c_str());
+}
+
 // Bad Monte-Carlo sections are refused before any flight, naming the file, the line and the key.
 TEST_F(MonteCarloTest, BadDistributionSpecsAreRefused) {
   const std::string file = (dir_ / "mc.yaml").string();
@@ -362,6 +412,10 @@ TEST_F(MonteCarloTest, BadDistributionSpecsAreRefused) {
       // a drawn value the scenario refuses: at the draw's line, naming the sample and the value
       {"  samples: 50\n  draw:\n    mismatch.mass: {normal: [1, 2]}\n",
        ":7: key 'montecarlo.draw.mismatch.mass': grid point 'controller=bsmc sample="},
+      // the draw apps/studies/README.md once showed: half its flights start below the ground
+      // (Z = 0), a quarter of them "crashed" at t = 0; refused at the draw's line
+      {"  samples: 20\n  draw:\n    initial.position: {uniform: [-0.1, 0.1], size: 3}\n",
+       ":7: key 'montecarlo.draw.initial.position': grid point 'controller=bsmc sample="},
       // an unknown scenario key, likewise
       {"  samples: 2\n  draw:\n    mismatch.mas: {uniform: [0.8, 1.2]}\n",
        ":7: key 'montecarlo.draw.mismatch.mas': grid point 'controller=bsmc sample=0' (drawn"},

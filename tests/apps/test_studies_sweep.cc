@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -278,6 +279,38 @@ TEST_F(SweepTest, BadKeyAxesNameTheAxisLine) {
   e = error_of("  duration: [1e7]\n  dt: [1e-6]\n");
   EXPECT_EQ(e.rfind(file, 0), 0u) << e;
   EXPECT_NE(e.find("grid point 'duration=1e7 dt=1e-6': "), std::string::npos) << e;
+}
+
+// Sweep overlays draw each flight's reference when the swept key moves it (issue 20 item 7:
+// the figure drew the first flight's only). GIVEN set-point flights at z = 2 and z = 3 m (the
+// swept key trajectory.z) and one more at z = 2, THEN the z reference is drawn for the first
+// two (the third repeats the first), the x reference once (every flight's is the same), and the
+// figure renders with them.
+TEST_F(SweepTest, OverlaysDrawEachDistinctReference) {
+  const std::string base = ScenarioDir() + "/setpoint.yaml";
+  std::vector<Flight> flights;
+  for (const char* z : {"2", "3", "2"}) {
+    const Scenario s = LoadScenario(base, {"duration=0.5", std::string("trajectory.z=") + z});
+    FlyOptions o;
+    o.plant = StudyPlant::kAnalytic;
+    o.trace_dt = 0.01;
+    flights.push_back(Fly(s, o));
+    ASSERT_EQ(flights.back().status, FlightStatus::kOk);
+  }
+  std::vector<OverlayCurve> curves;
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    curves.push_back({"z=" + std::to_string(i), &flights[i].trace});
+  }
+  EXPECT_EQ(DistinctReferences(curves, {"z_des"}), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(DistinctReferences(curves, {"x_des"}), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(DistinctReferences(curves, {"x_des", "y_des", "z_des"}),
+            (std::vector<std::size_t>{0, 1}));
+  const std::string png = (dir_ / "position.png").string();
+  WriteOverlayFigure(png, "set point, trajectory.z", curves, PositionPanels());
+  EXPECT_GT(fs::file_size(png), 1000u);
+  const std::string path3d = (dir_ / "path3d.png").string();
+  WritePath3dFigure(path3d, "set point, trajectory.z", curves);
+  EXPECT_GT(fs::file_size(path3d), 1000u);
 }
 
 }  // namespace

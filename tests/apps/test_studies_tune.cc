@@ -80,16 +80,17 @@ TEST(StudyFly, AnalyticFollowsTheTimingContract) {
   mc.omega_max = airframe.omega_max;
   MetricsAccumulator metrics(mc);
   const long n = std::lround(5.0 / s.dt);
+  Eigen::Vector4d closed = Eigen::Vector4d::Zero();  // the last step's effective squares
   for (long k = 0; k <= n; ++k) {
     const double t = k * s.dt;
     if (k < n) loop->CommitStep(t, x.body, x.omega);
     FlightSample sample;
     sample.t = t;
     sample.x = x.body;
-    const ActuatorCommand c1 = loop->Compute(t, x.body, x.omega, &sample.log);
+    loop->Compute(t, x.body, x.omega, &sample.log);
     // ideal rotor speeds: sqrt of the RK4-weighted mean of max(u, 0) over the step's stages
-    // (the final sample: its one evaluation)
-    Eigen::Vector4d positive = c1.u.cwiseMax(0.0);
+    // (the final sample: those of the step it closes)
+    Eigen::Vector4d positive = closed;
     if (k < n) {
       const double b[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
       int stage = 0;
@@ -102,6 +103,7 @@ TEST(StudyFly, AnalyticFollowsTheTimingContract) {
             return c;
           },
           &x);
+      closed = positive;
     }
     sample.omega = positive.cwiseSqrt();
     metrics.Add(sample);

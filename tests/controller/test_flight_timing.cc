@@ -4,8 +4,10 @@
 // rules of CheckControlTiming. The references are closed forms: a law whose output depends on
 // time only, so the command the plant must see at every stage is known without the engine.
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -154,9 +156,9 @@ TEST(FlightTiming, ARateHoldsTheCommandOverEveryStageUntilTheNextSample) {
     }
   }
   EXPECT_EQ(changes, 49);  // every sample instant after the first
-  // evaluated once per sample (k = 0, 4, ..., 200: the final sample is one too), committed at
-  // the ones that start a step
-  ASSERT_EQ(rig.law->computes.size(), 51u);
+  // evaluated and committed once per sample instant that starts a step (k = 0, 4, ..., 196;
+  // none at k = N = 200: no step follows)
+  ASSERT_EQ(rig.law->computes.size(), 50u);
   ASSERT_EQ(rig.law->commits.size(), 50u);
   for (std::size_t i = 0; i < rig.law->computes.size(); ++i) {
     EXPECT_EQ(rig.law->computes[i].t, static_cast<double>(i * period) * kDt);
@@ -167,6 +169,17 @@ TEST(FlightTiming, ARateHoldsTheCommandOverEveryStageUntilTheNextSample) {
     EXPECT_EQ(rec.samples[k].log.u, plant.steps[k][0].u) << k;
     EXPECT_EQ(rec.samples[k].log.t, static_cast<double>(k) * kDt);
   }
+  // the final sample closes step 199 and holds its command, with its own time and reference
+  const FlightSample& end = rec.samples.back();
+  const FlightSample& before = rec.samples[199];
+  EXPECT_EQ(end.log.u, before.log.u);
+  EXPECT_EQ(end.log.thrust, before.log.thrust);
+  EXPECT_EQ(end.log.torque, before.log.torque);
+  EXPECT_EQ(end.log.omega_des, before.log.omega_des);
+  EXPECT_EQ(end.omega, before.omega);
+  EXPECT_EQ(end.saturated, before.saturated);
+  EXPECT_EQ(end.log.t, 0.2);
+  EXPECT_EQ(end.t, 0.2);
 }
 
 // A computation delay L: the command computed at sample j P applies from step j P + L; until the
@@ -195,7 +208,7 @@ TEST(FlightTiming, RateOneOverDtEvaluatesOncePerStepAndHolds) {
   Rig rig;
   RecordingPlant plant(rig.airframe);
   Fly(&plant, rig.loop.get(), rig.Spec(1.0 / kDt, 0.0));
-  EXPECT_EQ(rig.law->computes.size(), 201u);
+  EXPECT_EQ(rig.law->computes.size(), 200u);  // none at k = N: no step follows
   for (std::size_t k = 0; k < plant.steps.size(); ++k) {
     const Eigen::Vector4d expect = rig.Squares(static_cast<double>(k) * kDt);
     for (const auto& st : plant.steps[k]) EXPECT_NEAR((st.u - expect).norm(), 0.0, 1e-9 * expect.norm());
@@ -280,7 +293,7 @@ TEST(FlightTiming, TheLawReadsTheSensorAtItsSampleInstants) {
     EXPECT_EQ(sensor.calls[k].x.p_W, rec.samples[k].x.p_W);
     EXPECT_EQ(rec.samples[k].measured.p_W, rec.samples[k].x.p_W + Eigen::Vector3d(0.1, -0.2, 0.3));
   }
-  ASSERT_EQ(rig.law->computes.size(), 51u);
+  ASSERT_EQ(rig.law->computes.size(), 50u);  // none at k = N (no step follows)
   for (std::size_t i = 0; i < rig.law->computes.size(); ++i) {
     EXPECT_EQ(rig.law->computes[i].x.p_W, rec.samples[4 * i].measured.p_W);
   }
@@ -331,6 +344,42 @@ TEST(FlightTiming, CheckControlTimingStatesTheRules) {
   EXPECT_THROW(Fly(&plant, rig.loop.get(), rig.Spec(300.0, 0.0)), std::invalid_argument);
 }
 
+// A sample's time is k dt as a decimal (issue 20 item 7): the double nearest k dt, not the
+// product k * dt, which carries float noise (9999 * 0.005 = 49.995000000000005). Given dt =
+// 0.005 s (1/dt whole) and dt = 0.003 s (1/dt not whole), when a flight logs its samples, then
+// sample k's t is exactly (k m) / 10^n for dt = m / 10^n (an exact numerator, one correctly
+// rounded division), so it prints as the decimal; the flight's own time (the stage times the
+// law sees) stays k * dt.
+TEST(FlightTiming, SampleTimesAreKDtAsDecimals) {
+  EXPECT_NE(9999 * 0.005, 49.995);  // the product's noise, as a 50 s flight at 5 ms logged it
+  for (const auto& [dt, m, den] : std::vector<std::tuple<double, double, double>>{
+           {0.005, 5.0, 1000.0}, {0.003, 3.0, 1000.0}, {1e-3, 1.0, 1000.0}, {2.5e-4, 25.0, 1e5}}) {
+    SCOPED_TRACE(dt);
+    Rig rig;
+    RecordingPlant plant(rig.airframe);
+    SampleRecorder rec;
+    FlightSpec spec = rig.Spec(0.0, 0.0, 2.0);
+    spec.dt = dt;
+    spec.x0.p_W.z() = 100.0;  // the law of time only tilts and sinks: no ground within 2 s
+    const FlightOutcome out = Fly(&plant, rig.loop.get(), spec, {&rec});
+    ASSERT_EQ(out.metrics.status, FlightStatus::kOk) << out.metrics.status_reason;
+    ASSERT_EQ(rec.samples.size(), static_cast<std::size_t>(std::llround(2.0 / dt)) + 1);
+    int noisy = 0;  // samples where the product k * dt is not the decimal
+    for (std::size_t k = 0; k < rec.samples.size(); ++k) {
+      const double decimal = static_cast<double>(k) * m / den;
+      ASSERT_EQ(rec.samples[k].t, decimal) << k;
+      if (static_cast<double>(k) * dt != decimal) ++noisy;
+      if (k < plant.steps.size()) ASSERT_EQ(plant.steps[k][0].t, static_cast<double>(k) * dt);
+    }
+    std::printf("[ sample time ] dt = %g s: %d of %zu products k * dt are not the decimal\n", dt,
+                noisy, rec.samples.size());
+    if (dt != 1e-3) EXPECT_GT(noisy, 0);
+    const double end = static_cast<double>(rec.samples.size() - 1) * m / den;  // 2 s, or
+    EXPECT_EQ(rec.samples.back().t, end);  // 2.001 s for 667 steps of 3 ms
+    EXPECT_EQ(out.t_end, end);
+  }
+}
+
 // ------------------------------------------------------------------------------------------
 // Honest logs: the sample's command columns are the step's effective command.
 
@@ -375,8 +424,15 @@ TEST(FlightLogs, StageLogsAreTheStageWeightedMeanOfTheStep) {
     EXPECT_EQ(rec.samples[k].log.t, t);  // the reference and time stay the sample's
   }
   EXPECT_GT(differs, 150);
-  // the final sample has no step: its one evaluation
-  EXPECT_EQ(rec.samples.back().log.thrust, TimeLaw::At(0.2, w).thrust);
+  // the final sample closes step 199 and holds its command (not a fresh evaluation at t = 0.2)
+  const FlightSample& end = rec.samples.back();
+  EXPECT_EQ(end.log.thrust, rec.samples[199].log.thrust);
+  EXPECT_EQ(end.log.torque, rec.samples[199].log.torque);
+  EXPECT_EQ(end.log.u, rec.samples[199].log.u);
+  EXPECT_EQ(end.omega, rec.samples[199].omega);
+  EXPECT_NE(end.log.thrust, TimeLaw::At(0.2, w).thrust);
+  EXPECT_EQ(end.log.t, 0.2);  // its own time and reference
+  EXPECT_EQ(end.log.ref.p, rig.loop->trajectory().At(0.2).p);
 }
 
 // A plant with one stage per step (weight 1, as explicit Euler): the log is that stage's
@@ -409,9 +465,11 @@ TEST(FlightLogs, WithOneStageTheLogIsThatStagesCommandExactly) {
   SampleRecorder rec;
   Fly(&plant, rig.loop.get(), rig.Spec(0.0, 0.0, 0.01), {&rec});
   const double w = rig.airframe.mass * rig.airframe.gravity;
-  for (std::size_t k = 0; k < rec.samples.size(); ++k) {
+  for (std::size_t k = 0; k + 1 < rec.samples.size(); ++k) {
     EXPECT_EQ(rec.samples[k].log.thrust, TimeLaw::At(static_cast<double>(k) * kDt, w).thrust);
   }
+  // the final sample holds the command of the step it closes
+  EXPECT_EQ(rec.samples.back().log.thrust, rec.samples[rec.samples.size() - 2].log.thrust);
 }
 
 // A law of the rotors: rotors 1 and 3 asked s_h cos(2 pi t / 0.2) (negative half the time),
@@ -483,6 +541,71 @@ TEST(FlightLogs, SaturationIsCountedPerStageAndIntegrated) {
   EXPECT_EQ(in.metrics.time_any_saturated, 0.0);
   EXPECT_TRUE(std::isnan(in.metrics.first_any_saturated));
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isnan(in.metrics.first_saturated[i]));
+}
+
+// ------------------------------------------------------------------------------------------
+// The status rule of an invalid controller output (issue 20 item 7): a hover law (T = m g, no
+// torque, so the vehicle flies on the fallback command either way) that flags its output
+// invalid over (from, to). Invalid at every sample for 1 s (MetricsConfig::invalid_time) ends
+// the flight diverged at the sample that completes the second; a shorter invalid span (the
+// shipped flights have up to 0.20 s, their negative-thrust take-off) stays ok; a flight shorter
+// than 1 s whose output was never valid (a sensor bias of 1e308 gave valid = 0 on every row and
+// ended ok) ends diverged at its last sample.
+class InvalidLaw : public Controller {
+ public:
+  InvalidLaw(const Airframe& a, double from, double to)
+      : weight_(a.mass * a.gravity), from_(from), to_(to) {}
+  std::string Name() const override { return "invalid"; }
+  void Reset() override {}
+  ControlOutput Compute(double t, const State&, const Reference&,
+                        const Eigen::Vector4d&) const override {
+    ControlOutput out;
+    out.thrust = weight_;
+    // invalid at the stage times inside (from, to): the samples of steps from/dt .. to/dt - 1
+    out.valid = !(t > from_ + 1e-9 && t < to_ - 1e-9);
+    return out;
+  }
+  void CommitStep(double, const State&, const Reference&, const Eigen::Vector4d&) override {}
+
+ private:
+  double weight_, from_, to_;
+};
+
+FlightOutcome FlyInvalid(double from, double to, double duration) {
+  const Airframe af = Airframe::Thesis();
+  std::string error;
+  FlightLoop loop(std::make_unique<InvalidLaw>(af, from, to), MakeTrajectory("setpoint", {}, &error),
+                  af, {});
+  AnalyticFlightPlant plant(af);
+  FlightSpec spec;
+  spec.duration = duration;
+  spec.dt = kDt;
+  spec.x0.p_W.z() = 1.0;
+  spec.omega0 = Eigen::Vector4d::Constant(af.HoverSpeed());
+  return Fly(&plant, &loop, spec);
+}
+
+TEST(FlightStatusRules, AnOutputInvalidForOneSecondEndsDiverged) {
+  // invalid from 0.5 s on: diverged at 1.5 s, the reason saying since when
+  FlightOutcome out = FlyInvalid(0.5, 1e9, 3.0);
+  EXPECT_EQ(out.metrics.status, FlightStatus::kDiverged);
+  EXPECT_NEAR(out.metrics.status_time, 1.5, 1e-9);
+  EXPECT_EQ(out.t_end, out.metrics.status_time);
+  EXPECT_NE(out.metrics.status_reason.find("invalid at every sample for 1 s (since t = 0.5 s)"),
+            std::string::npos)
+      << out.metrics.status_reason;
+  // invalid for 0.9 s, then valid again: ok
+  out = FlyInvalid(0.5, 1.4, 3.0);
+  EXPECT_EQ(out.metrics.status, FlightStatus::kOk) << out.metrics.status_reason;
+  // never valid, a 0.5 s flight: diverged at its end
+  out = FlyInvalid(0.0, 1e9, 0.5);
+  EXPECT_EQ(out.metrics.status, FlightStatus::kDiverged);
+  EXPECT_NEAR(out.metrics.status_time, 0.5, 1e-12);
+  EXPECT_NE(out.metrics.status_reason.find("never valid"), std::string::npos)
+      << out.metrics.status_reason;
+  // always valid: ok
+  out = FlyInvalid(1e9, 1e9, 1.5);
+  EXPECT_EQ(out.metrics.status, FlightStatus::kOk) << out.metrics.status_reason;
 }
 
 }  // namespace

@@ -201,3 +201,54 @@ def test_an_alias_bomb_is_refused_not_expanded(tmp_path, scenarios):
     r = run_child(ALIAS_CHILD, "sweep", str(study))
     assert r.returncode == 2, r.stdout + r.stderr
     assert "bomb.yaml:9: key 'x.g': aliases" in r.stdout
+
+
+class NanLaw(PdLaw):
+    """The PD law until t = 0.5 s, then NaN: a law that fails mid-flight."""
+    name = "py_nan"
+
+    def compute(self, x, r):
+        if x["t"] >= 0.5:
+            return [float("nan")] * 4
+        return PdLaw.compute(self, x, r)
+
+
+def test_a_python_law_returning_nan_ends_diverged_naming_the_law(scenarios):
+    # The C ABI's rule (docs/own-law.md): a non-finite command ends the flight `diverged` at that
+    # step, the reason naming the law. (It used to fall, the command zeroed, and end "crashed:
+    # sank below the ground".) The law sees t = 0.5 s first at the start of step 500 (RK4's
+    # stages of step 499 reach t = 0.499 + dt = 0.5 s at its last stage: that step's end).
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=2"])
+    r = quadsim.run(s, law=NanLaw(quadsim.Env(s).vehicle()))
+    assert r.status == "diverged"
+    reason = r.metrics["status_reason"]
+    assert "Python law 'py_nan'" in reason and "non-finite" in reason, reason
+    assert 0.498 <= r.metrics["status_time"] <= 0.5
+
+
+def _wind_obs(env, seed, steps=300):
+    obs, info = env.reset(seed=seed)
+    out = [obs]
+    for _ in range(steps):
+        obs, _, terminated, _, info = env.step(env.law_action())
+        assert not terminated
+        out.append(obs)
+    return np.array(out)
+
+
+def test_env_reset_with_a_seed_reseeds_the_wind(scenarios):
+    # Gauss-Markov wind (random, seeded by the scenario's seed, 1): reset(seed=N) flies the wind
+    # of seed N. Given two seeds other than the scenario's own, the flights differ; the same
+    # seed again gives the same flight bit for bit; and seed N is `--set seed=N`'s wind.
+    path = os.path.join(scenarios, "setpoint.yaml")
+    wind = "wind={type: gauss_markov, sigma: [2, 2, 1], tau: 0.2}"
+    s = quadsim.load_scenario(path, QUIET + ["duration=1", wind])
+    assert s.seed == 1
+    env = quadsim.Env(s, action="wrench")
+    a = _wind_obs(env, 5)
+    b = _wind_obs(env, 6)
+    assert np.abs(a - b).max() > 1e-6
+    assert np.array_equal(a, _wind_obs(env, 5))
+    direct = quadsim.Env(quadsim.load_scenario(path, QUIET + ["duration=1", wind, "seed=5"]),
+                         action="wrench")
+    assert np.array_equal(a, _wind_obs(direct, None))
