@@ -127,6 +127,20 @@ TEST(Metrics, StatusDivergedAndCrashedWithTime) {
            [](double t, State* s, FlightLog*) { s->euler.x() = t > 1.0 ? 1.6 : 0.0; });
   EXPECT_EQ(m.status, FlightStatus::kDiverged);
   EXPECT_NEAR(m.status_time, 1.001, 1e-12);
+  // in pitch likewise (issue 20: a rule on roll alone passed the suite), and in either sign
+  for (const double theta : {1.6, -1.6}) {
+    m = Feed(2.0, 1e-3, [](double) { return 0.0; },
+             [theta](double t, State* s, FlightLog*) { s->euler.y() = t > 1.0 ? theta : 0.0; });
+    EXPECT_EQ(m.status, FlightStatus::kDiverged) << theta;
+    EXPECT_NEAR(m.status_time, 1.001, 1e-12) << theta;
+    EXPECT_NE(m.status_reason.find("theta"), std::string::npos) << m.status_reason;
+  }
+  // just inside the limit in both: ok
+  m = Feed(2.0, 1e-3, [](double) { return 0.0; }, [](double, State* s, FlightLog*) {
+    s->euler.x() = 1.49;
+    s->euler.y() = -1.49;
+  });
+  EXPECT_EQ(m.status, FlightStatus::kOk) << m.status_reason;
   // Z below 0 after lift-off: crashed
   m = Feed(2.0, 1e-3, [](double) { return 0.0; },
            [](double t, State* s, FlightLog*) { s->p_W.z() = 1.0 - t; });

@@ -337,6 +337,45 @@ TEST(Sensors, ThePresetFliesAtTheUsualSteps) {
   EXPECT_FALSE(SensorPreset("vicon", &p));
 }
 
+// Every number of the mocap_imu preset, channel by channel, against its source (docs/sensors.md):
+// motion capture (position, velocity, attitude) at 100 Hz with 5 ms latency and RotorPy's
+// noise densities 0.0005 m, 0.005 m/s, 0.0005 rad per sqrt(Hz) as sigma = density sqrt(rate / 2)
+// (3.54 mm, 35.4 mm/s, 3.54 mrad); the BMI088 gyro at 1 kHz without latency, 0.014 deg/s/sqrt(Hz)
+// (5.46 mrad/s) and PX4 SITL's gyro random walk 2 * 4 / 3600 deg/s/sqrt(s) (3.88e-5 rad/s/sqrt(s));
+// no constant bias, and no walk on the motion-capture channels. The same on the three axes. The
+// formulas are the sources'; 1e-15 relative is rounding. (Before: only the position and gyro
+// sigmas were pinned, so an attitude sigma of 5 mrad passed the suite.)
+TEST(Sensors, ThePresetPinsEveryChannelsRateLatencyNoiseAndWalk) {
+  SensorConfig c;
+  ASSERT_TRUE(SensorPreset("mocap_imu", &c));
+  const double deg = 3.14159265358979323846 / 180.0;
+  struct Expect {
+    int channel;
+    double rate, latency, sigma, walk;
+  };
+  const Expect expect[] = {
+      {kSensorPosition, 100.0, 0.005, 0.0005 * std::sqrt(100.0 / 2), 0.0},
+      {kSensorVelocity, 100.0, 0.005, 0.005 * std::sqrt(100.0 / 2), 0.0},
+      {kSensorAttitude, 100.0, 0.005, 0.0005 * std::sqrt(100.0 / 2), 0.0},
+      {kSensorRates, 1000.0, 0.0, 0.014 * deg * std::sqrt(1000.0 / 2), 2.0 * 4.0 / 3600.0 * deg},
+  };
+  for (const Expect& e : expect) {
+    SCOPED_TRACE(SensorChannelName(e.channel));
+    const SensorChannel& ch = c.channel[e.channel];
+    EXPECT_EQ(ch.rate, e.rate);
+    EXPECT_NEAR(ch.latency, e.latency, 1e-15);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(ch.noise[i], e.sigma, 1e-15 * e.sigma) << "axis " << i;
+      EXPECT_NEAR(ch.random_walk[i], e.walk, 1e-15 * e.walk) << "axis " << i;
+      EXPECT_EQ(ch.bias[i], 0.0) << "axis " << i;
+    }
+  }
+  // the numbers docs/sensors.md quotes
+  EXPECT_NEAR(c.channel[kSensorAttitude].noise.x(), 3.54e-3, 0.005e-3);
+  EXPECT_NEAR(c.channel[kSensorVelocity].noise.x(), 35.4e-3, 0.05e-3);
+  EXPECT_NEAR(c.channel[kSensorRates].random_walk.x(), 3.88e-5, 0.005e-5);
+}
+
 TEST(Sensors, BadConfigurationsAreRefusedNamingChannelAndField) {
   auto refused = [](void (*edit)(SensorConfig*), const std::string& field) {
     SensorConfig c;
