@@ -67,6 +67,7 @@ target_compile_options(quadsim_app PRIVATE -Wall -Wextra)
 
 add_executable(quadsim ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app)
+target_compile_definitions(quadsim PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(quadsim PRIVATE -Wall -Wextra)
 add_subdirectory(laws/super_twisting)
 add_subdirectory(python)

@@ -42,7 +42,8 @@ endif()
 
 # Control laws through the C ABI (test_own_law): the super-twisting example linked directly
 # beside its shared library, and one deliberately broken library per defect (laws/bad_law.cc).
-set(QUADSIM_BAD_LAWS version symbol nan_start nan_later params create rotors)
+set(QUADSIM_BAD_LAWS version symbol nan_start nan_later params create rotors old throw_create
+    throw segv abort hang)
 foreach(kind ${QUADSIM_BAD_LAWS})
   add_library(bad_law_${kind} SHARED ${CMAKE_CURRENT_SOURCE_DIR}/apps/laws/bad_law.cc)
   string(TOUPPER ${kind} upper)

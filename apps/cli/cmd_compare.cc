@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/console.h"
 #include "apps/cli/out_dir.h"
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
@@ -82,7 +83,8 @@ int RunCompareCommand(CompareCliOptions o) {
     return kExitBadInput;
   }
   const std::string dir = out->stage();  // committed into out_dir when the flights are written
-  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  Console console(o.quiet);
+  const bool show = console.live();
   const int threads = ThreadsFor(kMaxThreads, o.threads);
   if (show) {
     std::fprintf(stderr, "quadsim compare: %zu flights of %.0f s on the %s plant, %d thread(s)\n",
@@ -94,6 +96,10 @@ int RunCompareCommand(CompareCliOptions o) {
     files = WriteCompareOutputs(dir, spec, runs);
     out->Commit();
     for (auto& f : files) f = out->Final(f);
+  } catch (const OutputConflict& e) {
+    std::fprintf(stderr, "quadsim compare: key '--out': %s\n", EscapeControl(e.what()).c_str());
+    out.reset();
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadsim: internal error: %s\n", EscapeControl(e.what()).c_str());
     out.reset();  // nothing left behind: the staging folder goes, and the folder if it was new
@@ -112,6 +118,11 @@ int RunCompareCommand(CompareCliOptions o) {
   }
   std::printf("\n  outputs:\n");
   for (const auto& f : files) std::printf("    %s\n", f.c_str());
+  std::fflush(stdout);
+  std::size_t ok = 0;
+  for (const auto& r : runs) ok += r.flight.ok() ? 1 : 0;
+  console.Status("compare: " + std::to_string(runs.size()) + " flights, " + std::to_string(ok) +
+                 " ok; outputs in " + out_dir);
   return kExitOk;
 }
 
@@ -145,7 +156,9 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
                   "(docs/own-law.md); repeatable");
   cmd->add_flag("!--no-hold", opts->spec.hold,
                 "skip the zero-order-hold (digital controller) flights on the analytic plant");
-  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->add_flag("--quiet,-q", opts->quiet,
+                "no progress output (warnings and the final status line stay)");
+  AddTimeLimitOption(cmd, &opts->spec.time_limit);
   cmd->callback([opts, exit_code] { *exit_code = RunCompareCommand(*opts); });
 }
 

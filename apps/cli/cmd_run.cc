@@ -1,20 +1,28 @@
 // quadsim run SCENARIO.yaml [--out DIR] [--no-video] [--set key=value ...] [--quiet]
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/console.h"
+#include "apps/cli/guard.h"
 #include "apps/cli/out_dir.h"
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
+#include "apps/study/crash_report.h"
+#include "controller/abi/law_call.h"
 #include "controller/sim/columns.h"
 #include "controller/sim/metrics.h"
 
@@ -42,21 +50,87 @@ struct RunCliOptions {
   std::string out;
   bool no_video = false;
   bool quiet = false;
+  double time_limit = kDefaultTimeLimit;
   std::vector<std::string> sets;
 };
 
-void PrintProgress(const Progress& p) {
+std::string ProgressText(const std::string& name, const Progress& p, bool live) {
   const double frac = p.duration > 0 ? p.t / p.duration : 1.0;
   const double eta = frac > 1e-6 ? p.wall * (1.0 - frac) / frac : 0.0;
-  if (p.frames_total > 0) {
-    std::fprintf(stderr, "\r  sim %7.2f / %.2f s  %3.0f%%  frames %d/%d  ETA %5.1f s   ", p.t,
-                 p.duration, 100 * frac, p.frames, p.frames_total, eta);
-  } else {
-    std::fprintf(stderr, "\r  sim %7.2f / %.2f s  %3.0f%%  ETA %5.1f s   ", p.t, p.duration,
-                 100 * frac, eta);
+  char buf[200];
+  if (live) {
+    if (p.frames_total > 0) {
+      std::snprintf(buf, sizeof buf, "  sim %7.2f / %.2f s  %3.0f%%  frames %d/%d  ETA %5.1f s",
+                    p.t, p.duration, 100 * frac, p.frames, p.frames_total, eta);
+    } else {
+      std::snprintf(buf, sizeof buf, "  sim %7.2f / %.2f s  %3.0f%%  ETA %5.1f s", p.t,
+                    p.duration, 100 * frac, eta);
+    }
+    return buf;
   }
-  std::fflush(stderr);
+  std::snprintf(buf, sizeof buf, "%s: sim %.2f / %.2f s (%.0f %%), %.1f s wall, ETA %.1f s",
+                name.c_str(), p.t, p.duration, 100 * frac, p.wall, eta);
+  std::string text = buf;
+  if (p.frames_total > 0) {
+    std::snprintf(buf, sizeof buf, ", frames %d/%d", p.frames, p.frames_total);
+    text += buf;
+  }
+  return text;
 }
+
+// The flight's time limit (a library law's call that never returns): a watchdog thread that,
+// when the flight is not over after `limit` seconds of wall time, stops the process naming the
+// library, the call and the flight time it is stuck at (apps/cli/guard.h: the staging goes).
+class FlightWatchdog {
+ public:
+  FlightWatchdog(double limit, const std::string& library, const LawCallSite* site)
+      : limit_(limit), library_(library), site_(site) {
+    if (limit_ > 0) thread_ = std::thread([this] { Watch(); });
+  }
+  ~FlightWatchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  FlightWatchdog(const FlightWatchdog&) = delete;
+  FlightWatchdog& operator=(const FlightWatchdog&) = delete;
+
+ private:
+  void Watch() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (cv_.wait_for(lock, std::chrono::duration<double>(limit_), [this] { return done_; })) {
+      return;
+    }
+    char t[64];
+    SafeText text(t, sizeof t);
+    text.AddSeconds(site_->t.load());
+    const char* in = site_->library.load();
+    const char* function = site_->function.load();
+    StopProcess("control law library '" + library_ + "': the flight was not over after its time "
+                    "limit of " + SafeNumber(limit_) + " s wall (--time-limit)" +
+                    (in != nullptr && function != nullptr
+                         ? std::string(", stuck in ") + function + " at t = " + text.c_str() +
+                               " s"
+                         : std::string()),
+                kExitInternal);
+  }
+  static std::string SafeNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+  }
+
+  double limit_;
+  std::string library_;
+  const LawCallSite* site_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;
+};
 
 // The run summary's line on the rotor commands that cannot be flown (docs/metrics.md).
 std::string InfeasibleLine(const Scenario& s, const MetricsResult& m) {
@@ -126,20 +200,38 @@ void PrintSummary(const Scenario& s, const RunResult& r, const std::vector<std::
   for (const auto& f : files) std::fprintf(stderr, "    %s\n", f.c_str());
 }
 
+// The final one-line status (always printed, apps/cli/console.h).
+std::string StatusLine(const Scenario& s, const RunResult& r, const std::string& out_dir) {
+  char buf[160];
+  std::string line = s.name + ": " + ToString(r.status);
+  if (r.status_time >= 0) {
+    std::snprintf(buf, sizeof buf, " at t = %.3f s", r.status_time);
+    line += buf;
+    line += " (" + r.metrics.value("status_reason", std::string()) + ")";
+  }
+  double total = 0.0;
+  for (int c = 0; c < kNumChannels; ++c) total += r.iae[c];
+  std::snprintf(buf, sizeof buf, ", IAE total %.4f, %.2f s simulated in %.2f s wall", total,
+                r.t_end, r.wall_time);
+  return line + buf + "; outputs in " + out_dir;
+}
+
 int RunCommand(const RunCliOptions& o) {
+  Console console(o.quiet);
   // 1. Everything the run needs is checked before any output exists.
   Scenario s;
   try {
     s = LoadScenario(o.scenario, o.sets);
     ValidateScenario(s);
-    // Up front: what the airframe cannot do (always, like MuJoCo's warnings) and, on a
-    // terminal, which model values the scenario overrides (both are in metrics.json too).
+    // Up front: what the airframe cannot do (always, like MuJoCo's warnings) and, unless -q,
+    // which model values the scenario overrides (both are in metrics.json too).
     const AirframeReport report = CheckAirframe(s);
     const std::vector<std::string> lines = report.Lines();
-    const bool terminal = !o.quiet && isatty(STDERR_FILENO);
     for (std::size_t i = 0; i < lines.size(); ++i) {
-      if (i < report.WarningCount() || terminal) {
-        std::fprintf(stderr, "quadsim: %s: %s\n", s.name.c_str(), lines[i].c_str());
+      if (i < report.WarningCount()) {
+        console.Warning(s.name, lines[i].substr(std::string("warning: ").size()));
+      } else {
+        console.Note(s.name + ": " + lines[i]);
       }
     }
   } catch (const ScenarioError& e) {
@@ -159,7 +251,7 @@ int RunCommand(const RunCliOptions& o) {
   const std::string dir = out->stage();
   std::function<void()> cleanup = [&] { out.reset(); };
 
-  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  const bool show = console.live();
   const bool video = !o.no_video && s.video.enabled;
   RunOptions ro;
   if (video) {
@@ -169,7 +261,12 @@ int RunCommand(const RunCliOptions& o) {
   if (show) {
     std::fprintf(stderr, "quadsim: %s (%s, %s, %.1f s)\n", s.name.c_str(), s.controller.c_str(),
                  ToString(s.actuation), s.duration);
-    ro.progress = PrintProgress;
+  }
+  if (!o.quiet) {
+    const std::string name = s.name;
+    ro.progress = [&console, name, show](const Progress& p) {
+      console.Progress(ProgressText(name, p, show));
+    };
   }
   // timeseries.csv is written as the flight runs (under a temporary name until Commit), and the
   // figures are drawn from a bounded trace: no whole series is held, whatever the duration.
@@ -196,18 +293,26 @@ int RunCommand(const RunCliOptions& o) {
   };
   RunResult r;
   try {
+    // a library law's flight has a time limit (a call that never returns stops the process)
+    FlightWatchdog watchdog(s.law ? o.time_limit : 0.0, s.law ? s.law->path() : std::string(),
+                            ThisThreadLawCall());
     r = RunScenario(s, ro);
   } catch (const ScenarioError& e) {
     cleanup();
-    std::fprintf(stderr, "%squadsim: %s\n", show ? "\n" : "", e.what());
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
   }
-  if (show) std::fprintf(stderr, "\n");
-  for (const std::string& w : r.warnings) std::fprintf(stderr, "MuJoCo warning: %s\n", w.c_str());
+  console.EndProgress();
+  for (const std::string& w : r.warnings) console.Warning(s.name, "MuJoCo: " + w);
   if (r.status == FlightStatus::kError) {
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", r.error.c_str());
     return kExitInternal;
+  }
+  // the summary says it on a terminal; elsewhere a flight that is not physical is a warning
+  if (!show && s.actuation == ActuationMode::kIdeal && !std::isnan(r.flight.first_any_saturated)) {
+    console.Warning(s.name, InfeasibleLine(s, r.flight));
   }
 
   std::vector<std::string> files;
@@ -233,19 +338,37 @@ int RunCommand(const RunCliOptions& o) {
     }
     out->Commit();
     for (auto& f : files) f = out->Final(f);
+  } catch (const OutputConflict& e) {
+    // a file of the user's where an output would go: refused, nothing written
+    cleanup();
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.scenario).c_str(),
+                 EscapeControl(e.what()).c_str());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     // No half-written output: the staging folder goes (the folder too if this run made it).
     cleanup();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     return kExitInternal;
   }
-  if (show) PrintSummary(s, r, files);
+  if (show) {
+    PrintSummary(s, r, files);
+  } else {
+    console.Status(StatusLine(s, r, out_dir));
+  }
   return kExitOk;
 }
 
 }  // namespace
 
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) != 0; }
+
+void AddTimeLimitOption(CLI::App* cmd, double* seconds) {
+  cmd->add_option("--time-limit", *seconds,
+                  "wall-clock seconds a flight of a control-law library may take before it is "
+                  "stopped (0: none; docs/own-law.md)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
 
 void AddRunCommand(CLI::App& app, int* exit_code) {
   auto opts = std::make_shared<RunCliOptions>();
@@ -258,7 +381,9 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
                   "override a scenario key, e.g. --set mass=10 --set wind.amplitude=[1,2,3]")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_flag("--quiet,-q", opts->quiet, "no progress or summary");
+  cmd->add_flag("--quiet,-q", opts->quiet,
+                "no progress, notes or summary (warnings and the final status line stay)");
+  AddTimeLimitOption(cmd, &opts->time_limit);
   cmd->callback([opts, exit_code] { *exit_code = RunCommand(*opts); });
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/console.h"
 #include "apps/cli/out_dir.h"
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
@@ -30,6 +31,7 @@ struct SweepCliOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
+  double time_limit = kDefaultTimeLimit;
   std::vector<std::string> sets;
 };
 
@@ -37,6 +39,7 @@ int RunSweepCommand(const SweepCliOptions& o) {
   SweepSpec spec;
   try {
     spec = LoadSweepSpec(o.file, o.sets);
+    spec.time_limit = o.time_limit;
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
@@ -53,17 +56,22 @@ int RunSweepCommand(const SweepCliOptions& o) {
   }
   const std::string dir = out->stage();  // committed into out_dir when the sweep finished
   auto cleanup = [&] { out.reset(); };
-  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  Console console(o.quiet);
+  const bool show = console.live();
   const int threads = ThreadsFor(kMaxThreads, o.threads);
+  const std::string name = fs::path(o.file).filename().string();
   auto progress = [&](const SweepProgress& p) {
-    if (!show) return;
+    if (o.quiet) return;
     const double frac = p.total > 0 ? std::min(1.0, static_cast<double>(p.done) / p.total) : 1.0;
     const double eta = frac > 1e-9 ? p.wall * (1.0 - frac) / frac : 0.0;
-    std::fprintf(stderr, "\r  flights %d/%s%d  %6.1f s  ETA %6.1f s   ", p.done,
-                 spec.envelope.enabled ? "~" : "", p.total, p.wall, eta);
-    std::fflush(stderr);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, show ? "  flights %d/%s%d  %6.1f s  ETA %6.1f s"
+                                        : ": flights %d/%s%d, %.1f s wall, ETA %.1f s",
+                  p.done, spec.envelope.enabled ? "~" : "", p.total, p.wall, eta);
+    console.Progress(show ? std::string(buf) : name + buf);
   };
   std::vector<std::string> files;
+  std::string status;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     if (spec.envelope.enabled) {
@@ -72,7 +80,8 @@ int RunSweepCommand(const SweepCliOptions& o) {
                      spec.base_file.c_str(), ToString(spec.plant), threads);
       }
       const std::vector<EnvelopeRow> rows = RunEnvelope(spec, threads, progress);
-      if (show) std::fprintf(stderr, "\n");
+      console.EndProgress();
+      status = std::to_string(rows.size()) + " load envelope row(s)";
       files = WriteEnvelopeOutputs(dir, spec, rows);
       std::printf("\nload envelope (%s plant): largest mass that tracks, kg\n",
                   ToString(spec.plant));
@@ -94,7 +103,10 @@ int RunSweepCommand(const SweepCliOptions& o) {
                      spec.base_file.c_str(), ToString(spec.plant), threads);
       }
       const std::vector<SweepRun> runs = RunSweep(spec, threads, progress);
-      if (show) std::fprintf(stderr, "\n");
+      console.EndProgress();
+      std::size_t ok = 0;
+      for (const SweepRun& r : runs) ok += r.flight.ok() ? 1 : 0;
+      status = std::to_string(runs.size()) + " flights, " + std::to_string(ok) + " ok";
       files = WriteSweepOutputs(dir, spec, runs);
       if (spec.montecarlo.enabled) {
         std::printf("\nMonte-Carlo: %zu flights (%lld samples per cell, %s plant); IAE total "
@@ -140,12 +152,24 @@ int RunSweepCommand(const SweepCliOptions& o) {
     out->Commit();
     std::printf("\n  %.1f s wall on %d thread(s)\n  outputs:\n", wall, threads);
     for (const auto& f : files) std::printf("    %s\n", f.c_str());
+    std::fflush(stdout);
+    char wall_text[64];
+    std::snprintf(wall_text, sizeof wall_text, " in %.1f s wall", wall);
+    console.Status(name + ": " + status + wall_text + "; outputs in " + out_dir);
   } catch (const ScenarioError& e) {
-    std::fprintf(stderr, "%squadsim: %s\n", show ? "\n" : "", e.what());
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: %s\n", e.what());
+    cleanup();
+    return kExitBadInput;
+  } catch (const OutputConflict& e) {
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
+                 EscapeControl(e.what()).c_str());
     cleanup();
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%squadsim: internal error: %s\n", show ? "\n" : "", e.what());
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     cleanup();
     return kExitInternal;
   }
@@ -164,7 +188,9 @@ void AddSweepCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--threads", opts->threads, "parallel flights (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", opts->sets, "override a sweep-file key, e.g. set.duration=5");
-  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->add_flag("--quiet,-q", opts->quiet,
+                "no progress output (warnings and the final status line stay)");
+  AddTimeLimitOption(cmd, &opts->time_limit);
   cmd->callback([opts, exit_code] { *exit_code = RunSweepCommand(*opts); });
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/console.h"
 #include "apps/cli/out_dir.h"
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
@@ -29,6 +30,7 @@ struct TuneCliOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
+  double time_limit = kDefaultTimeLimit;
   std::vector<std::string> sets;
 };
 
@@ -51,6 +53,7 @@ int RunTuneCommand(const TuneCliOptions& o) {
   TuneSpec spec;
   try {
     spec = LoadTuneSpec(o.file, o.sets);
+    spec.time_limit = o.time_limit;
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
@@ -66,7 +69,9 @@ int RunTuneCommand(const TuneCliOptions& o) {
     return kExitBadInput;
   }
   const std::string dir = out->stage();  // committed into out_dir when the tune finished
-  const bool show = !o.quiet && isatty(STDERR_FILENO);
+  Console console(o.quiet);
+  const bool show = console.live();
+  const std::string name = fs::path(o.file).filename().string();
   const int threads = ThreadsFor(kMaxThreads, o.threads);
   if (show) {
     std::fprintf(stderr,
@@ -76,30 +81,43 @@ int RunTuneCommand(const TuneCliOptions& o) {
                  spec.pso.swarm_size, spec.pso.iterations, ToString(spec.plant), threads);
   }
   auto progress = [&](const TuneProgress& p) {
-    if (!show) return;
+    if (o.quiet) return;
     const double frac = p.evaluations_total > 0
                             ? static_cast<double>(p.evaluations) / p.evaluations_total
                             : 1.0;
     const double eta = frac > 1e-9 ? p.wall * (1.0 - frac) / frac : 0.0;
-    std::fprintf(stderr, "\r  iteration %4d/%d  best J %-12.6g flights %lld/%lld  %6.1f s  ETA %6.1f s ",
-                 p.iteration, p.iterations, p.best, p.evaluations, p.evaluations_total, p.wall,
-                 eta);
-    std::fflush(stderr);
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  show ? "  iteration %4d/%d  best J %-12.6g flights %lld/%lld  %6.1f s  "
+                         "ETA %6.1f s"
+                       : ": iteration %d/%d, best J %.6g, flights %lld/%lld, %.1f s wall, "
+                         "ETA %.1f s",
+                  p.iteration, p.iterations, p.best, p.evaluations, p.evaluations_total, p.wall,
+                  eta);
+    console.Progress(show ? std::string(buf) : name + buf);
   };
   TuneResult result;
   std::vector<std::string> files;
   try {
     result = RunTune(spec, threads, progress);
-    if (show) std::fprintf(stderr, "\n");
+    console.EndProgress();
     files = WriteTuneOutputs(dir, spec, result);
     out->Commit();
     for (auto& f : files) f = out->Final(f);
   } catch (const ScenarioError& e) {
-    std::fprintf(stderr, "%squadsim: %s\n", show ? "\n" : "", e.what());
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: %s\n", e.what());
+    out.reset();
+    return kExitBadInput;
+  } catch (const OutputConflict& e) {
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
+                 EscapeControl(e.what()).c_str());
     out.reset();
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%squadsim: internal error: %s\n", show ? "\n" : "", e.what());
+    console.EndProgress();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     out.reset();
     return kExitInternal;
   }
@@ -115,6 +133,11 @@ int RunTuneCommand(const TuneCliOptions& o) {
   }
   std::printf("\n  outputs:\n");
   for (const auto& f : files) std::printf("    %s\n", f.c_str());
+  std::fflush(stdout);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, ": J %.6g -> %.6g, %lld flights in %.1f s wall",
+                result.start_eval.cost, result.best_eval.cost, result.flights, result.wall_time);
+  console.Status(name + buf + "; outputs in " + out_dir);
   return kExitOk;
 }
 
@@ -130,7 +153,9 @@ void AddTuneCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--threads", opts->threads, "parallel flights (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", opts->sets, "override a tune-file key, e.g. pso.iterations=10");
-  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->add_flag("--quiet,-q", opts->quiet,
+                "no progress output (warnings and the final status line stay)");
+  AddTimeLimitOption(cmd, &opts->time_limit);
   cmd->callback([opts, exit_code] { *exit_code = RunTuneCommand(*opts); });
 }
 

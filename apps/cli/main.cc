@@ -1,8 +1,12 @@
 // quadsim: the command-line app. Subcommands live in apps/cmd_*.cc (see apps/cli/cli.h).
 #include <cstdio>
 #include <exception>
+#include <string>
+
+#include <mujoco/mujoco.h>
 
 #include "apps/cli/cli.h"
+#include "apps/cli/guard.h"
 #include "apps/io/scenario.h"
 
 namespace {
@@ -18,8 +22,16 @@ constexpr quadsim::AddCommandFn kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // An interrupt or a crashing control law removes the partial outputs and says so.
+  quadsim::InstallSignalGuard();
   CLI::App app{"quadsim: MuJoCo quadrotor simulator with backstepping sliding-mode control"};
   app.require_subcommand(1);
+  // quadsim's version and the MuJoCo library it runs on (mj_version: 222 is 2.2.2)
+  app.set_version_flag("--version", [] {
+    const int v = mj_version();
+    return std::string("quadsim ") + QUADSIM_VERSION + " (MuJoCo " + std::to_string(v / 100) +
+           "." + std::to_string(v / 10 % 10) + "." + std::to_string(v % 10) + ")";
+  });
   int exit_code = quadsim::kExitOk;
   for (quadsim::AddCommandFn add : kCommands) add(app, &exit_code);
   try {
@@ -27,6 +39,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

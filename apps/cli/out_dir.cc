@@ -1,13 +1,17 @@
 #include "apps/cli/out_dir.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <system_error>
 
+#include "apps/cli/guard.h"
 #include "apps/io/outputs.h"
 
 namespace quadsim {
@@ -16,16 +20,53 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kManifest = ".quadsim-outputs";
+constexpr const char* kStaging = ".quadsim-partial.";
 
 // A manifest entry is a plain name in the folder: no separator, not "." or "..".
 bool PlainName(const std::string& n) {
   return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos;
 }
 
+// The pid in a staging folder's name ".quadsim-partial.<pid>.<n>", or 0.
+long StagingPid(const std::string& name) {
+  if (name.rfind(kStaging, 0) != 0) return 0;
+  const std::string rest = name.substr(std::string(kStaging).size());
+  const std::size_t dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || dot > 10) return 0;
+  for (std::size_t i = 0; i < dot; ++i) {
+    if (rest[i] < '0' || rest[i] > '9') return 0;
+  }
+  return std::atol(rest.substr(0, dot).c_str());
+}
+
+// Removes the staging folders left by runs whose process no longer exists (killed with
+// SIGKILL, or the machine stopped): kill(pid, 0) says ESRCH. A live process's are kept.
+void RemoveStaleStaging(const std::string& dir) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const long pid = StagingPid(e.path().filename().string());
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) stale.push_back(e.path());
+  }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
+}
+
+// The names the manifest of the previous run lists.
+std::set<std::string> ManifestNames(const fs::path& manifest) {
+  std::set<std::string> names;
+  std::ifstream in(manifest);
+  for (std::string name; std::getline(in, name);) {
+    if (PlainName(name) && name != kManifest) names.insert(name);
+  }
+  return names;
+}
+
 }  // namespace
 
 StagedOutputDir::StagedOutputDir(std::string dir) : dir_(std::move(dir)) {
   created_ = PrepareOutputDir(dir_);
+  RemoveStaleStaging(dir_);
   static std::atomic<unsigned> counter{0};
   stage_ = (fs::path(dir_) / (".quadsim-partial." + std::to_string(::getpid()) + "." +
                               std::to_string(counter++)))
@@ -36,9 +77,11 @@ StagedOutputDir::StagedOutputDir(std::string dir) : dir_(std::move(dir)) {
     if (created_) fs::remove(dir_, ec);
     throw OutputError(dir_ + ": cannot create a folder in the output folder: " + ec.message());
   }
+  guard_slot_ = GuardStaging(stage_, created_ ? dir_ : std::string());
 }
 
 StagedOutputDir::~StagedOutputDir() {
+  UnguardStaging(guard_slot_);
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(stage_, ec);
@@ -54,16 +97,23 @@ void StagedOutputDir::Commit() {
   std::error_code ec;
   // 1. What the previous run wrote (only the names it listed, never the user's own files).
   const fs::path manifest = fs::path(dir_) / kManifest;
-  {
-    std::ifstream in(manifest);
-    for (std::string name; std::getline(in, name);) {
-      if (PlainName(name) && name != kManifest) fs::remove_all(fs::path(dir_) / name, ec);
-    }
-  }
-  // 2. The new files, by rename (the staging folder is inside dir: the same file system).
+  const std::set<std::string> previous = ManifestNames(manifest);
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(stage_, ec)) names.insert(e.path().filename());
   if (ec) throw OutputError(stage_ + ": cannot list the staged outputs: " + ec.message());
+  // A final name in the way that the previous run did not write is the user's: refused before
+  // anything is removed or moved.
+  for (const std::string& name : names) {
+    const fs::path to = fs::path(dir_) / name;
+    const bool exists = fs::symlink_status(to, ec).type() != fs::file_type::not_found;
+    if (previous.count(name) == 0 && exists) {
+      throw OutputConflict(to.string() + ": exists and was not written by an earlier quadsim "
+                           "run into this folder (not in its " + kManifest + "): quadsim does not "
+                           "replace your files; move it or choose another --out");
+    }
+  }
+  for (const std::string& name : previous) fs::remove_all(fs::path(dir_) / name, ec);
+  // 2. The new files, by rename (the staging folder is inside dir: the same file system).
   for (const std::string& name : names) {
     const fs::path to = fs::path(dir_) / name;
     fs::remove_all(to, ec);

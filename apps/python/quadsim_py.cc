@@ -82,9 +82,16 @@ py::dict VehicleDict(const Airframe& a) {
 // (once per step). Runs in the calling thread with the GIL held. A non-finite number in the
 // command ends the flight `diverged`, the reason naming the law (Fault), as for a law loaded
 // through the C ABI (controller/abi/quadsim_law.h, docs/own-law.md).
+//
+// A KeyboardInterrupt or SystemExit raised in the law is not a flight result: it is kept in
+// *stop (when given) and the flight ends; quadsim.run raises it again (PythonStop). Any other
+// exception ends the flight with status "error", its message in Run.error.
+using PythonStop = std::shared_ptr<std::shared_ptr<py::error_already_set>>;
+
 class PythonController : public Controller {
  public:
-  explicit PythonController(py::object law) : law_(std::move(law)) {
+  explicit PythonController(py::object law, PythonStop stop = nullptr)
+      : law_(std::move(law)), stop_(std::move(stop)) {
     rotors_ = py::hasattr(law_, "output") && py::str(law_.attr("output")).cast<std::string>() ==
                                                    "rotors";
   }
@@ -94,7 +101,9 @@ class PythonController : public Controller {
   }
   void Reset() override {
     fault_.clear();
-    if (py::hasattr(law_, "reset")) law_.attr("reset")();
+    Call([&] {
+      if (py::hasattr(law_, "reset")) law_.attr("reset")();
+    });
   }
   bool Fault(std::string* reason) const override {
     if (fault_.empty()) return false;
@@ -103,7 +112,8 @@ class PythonController : public Controller {
   }
   ControlOutput Compute(double t, const State& x, const Reference& r,
                         const Eigen::Vector4d& omega) const override {
-    py::object u = law_.attr("compute")(StateDict(t, x, omega), ReferenceDict(r));
+    py::object u;
+    Call([&] { u = law_.attr("compute")(StateDict(t, x, omega), ReferenceDict(r)); });
     ControlOutput out;
     if (py::isinstance<py::dict>(u)) {  // {"command": [4], "euler_desired": [3] (optional)}
       const py::dict d = u.cast<py::dict>();
@@ -141,11 +151,30 @@ class PythonController : public Controller {
   }
   void CommitStep(double t, const State& x, const Reference& r,
                   const Eigen::Vector4d& omega) override {
-    if (py::hasattr(law_, "commit")) law_.attr("commit")(StateDict(t, x, omega), ReferenceDict(r));
+    Call([&] {
+      if (py::hasattr(law_, "commit")) {
+        law_.attr("commit")(StateDict(t, x, omega), ReferenceDict(r));
+      }
+    });
   }
 
  private:
+  // Runs f; a KeyboardInterrupt or SystemExit is kept for quadsim.run to raise again.
+  template <class F>
+  void Call(F&& f) const {
+    try {
+      f();
+    } catch (py::error_already_set& e) {
+      if (stop_ != nullptr && !*stop_ &&
+          (e.matches(PyExc_KeyboardInterrupt) || e.matches(PyExc_SystemExit))) {
+        *stop_ = std::make_shared<py::error_already_set>(e);
+      }
+      throw;
+    }
+  }
+
   py::object law_;
+  PythonStop stop_;
   bool rotors_ = false;
   mutable std::string fault_;  // the first non-finite command (empty: none); Reset clears it
 };
@@ -300,14 +329,18 @@ PYBIND11_MODULE(_quadsim, m) {
       "_run",
       [](const Scenario& s, py::object law) {
         Scenario run = s;
+        PythonStop stop = std::make_shared<std::shared_ptr<py::error_already_set>>();
         if (!law.is_none()) {
-          run.make_controller = [law](const Airframe&) -> std::unique_ptr<Controller> {
-            return std::make_unique<PythonController>(law);
+          run.make_controller = [law, stop](const Airframe&) -> std::unique_ptr<Controller> {
+            return std::make_unique<PythonController>(law, stop);
           };
           run.controller = PythonController(law).Name();
         }
         RunOptions o;  // no video; the time series kept
-        return RunDict(RunScenario(run, o));
+        RunResult r = RunScenario(run, o);
+        // Ctrl-C or sys.exit() inside the law ends the call, not just the flight
+        if (*stop) throw **stop;
+        return RunDict(r);
       },
       py::arg("scenario"), py::arg("law") = py::none());
 

@@ -1,5 +1,7 @@
 #include "apps/run/model_cache.h"
 
+#include <pthread.h>
+
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -21,6 +23,14 @@ struct Entry {
 
 std::mutex g_mutex;
 std::map<std::string, Entry> g_cache;
+
+// A study forks a child per flight of a library law (apps/study/isolated_flight.h) while other
+// threads may be loading a model: the fork waits until no thread holds the cache, so the
+// child, which has only the forking thread, never finds it locked for ever.
+[[maybe_unused]] const bool g_fork_safe = [] {
+  ::pthread_atfork([] { g_mutex.lock(); }, [] { g_mutex.unlock(); }, [] { g_mutex.unlock(); });
+  return true;
+}();
 
 // The entry of `path`, loaded or reloaded as needed. Call with g_mutex held.
 Entry& Lookup(const std::string& path) {

@@ -20,6 +20,7 @@
 
 #include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
+#include "apps/study/isolated_flight.h"
 #include "controller/sim/analytic_flight_plant.h"
 #include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
@@ -257,7 +258,11 @@ const std::vector<std::string>& TraceColumns() {
 Flight Fly(const Scenario& s, const FlyOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   Flight f;
-  if (o.plant == StudyPlant::kAnalytic) {
+  if (o.isolation == FlyOptions::Isolation::kAll ||
+      (o.isolation == FlyOptions::Isolation::kLibraryLaws && s.law)) {
+    // a library law runs native code in the process: in a child, a crash costs this flight only
+    f = FlyIsolated(s, o);
+  } else if (o.plant == StudyPlant::kAnalytic) {
     try {
       f = FlyAnalytic(s, o);
     } catch (const ScenarioError&) {
@@ -271,6 +276,8 @@ Flight Fly(const Scenario& s, const FlyOptions& o) {
   } else {
     f = FlyMujoco(s, o);
   }
+  // every failed flight says why in runs.csv's status_reason, an internal error too
+  if (f.status == FlightStatus::kError && f.status_reason.empty()) f.status_reason = f.error;
   f.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return f;

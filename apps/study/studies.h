@@ -55,6 +55,15 @@ struct FlyOptions {
   bool final_error = true;
   // The controller's timing is the scenario's (`control_rate`, `control_delay`) on both plants.
   const std::atomic<bool>* cancel = nullptr;
+  // Which flights fly in a forked child process (apps/study/isolated_flight.h), so that a
+  // control-law library that crashes or never returns costs its flight, not the study; the
+  // results are byte-identical to a flight in the process. kLibraryLaws: the flights of a
+  // scenario with a library law; kAll: every flight (a study that mixes library and built-in
+  // laws: no thread of the parent then holds a lock a child needs).
+  enum class Isolation { kNone, kLibraryLaws, kAll };
+  Isolation isolation = Isolation::kLibraryLaws;
+  // s of wall time an isolated flight may take (0: none); then it ends with status error.
+  double time_limit = 600.0;
 };
 
 struct Flight {

@@ -167,10 +167,15 @@ std::vector<CompareRun> PrepareCompare(const CompareSpec& spec) {
 }
 
 void RunCompare(std::vector<CompareRun>* runs, const CompareSpec& spec, int threads) {
+  // with a library law among the runs every run flies in a child (FlyOptions::Isolation)
+  bool library = false;
+  for (const CompareRun& r : *runs) library = library || r.scenario.law != nullptr;
   ParallelFor(static_cast<int>(runs->size()), threads, [&](int i) {
     FlyOptions o;
     o.plant = (*runs)[i].hold ? StudyPlant::kAnalytic : spec.plant;
     o.trace_dt = 1e-12;  // every step: chattering lives at the step rate
+    o.time_limit = spec.time_limit;
+    if (library) o.isolation = FlyOptions::Isolation::kAll;
     (*runs)[i].flight = Fly((*runs)[i].scenario, o);
   });
 }

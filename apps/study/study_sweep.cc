@@ -579,6 +579,7 @@ FlyOptions SweepFlyOptions(const SweepSpec& spec, bool trace) {
   o.final_window = spec.final_window;
   o.final_error = true;
   o.trace_dt = trace ? spec.trace_dt : 0.0;
+  o.time_limit = spec.time_limit;
   return o;
 }
 
@@ -608,7 +609,11 @@ std::vector<SweepRun> RunSweep(const SweepSpec& spec, int threads,
                                const SweepProgressFn& progress) {
   std::vector<SweepRun> runs = ExpandGrid(spec);
   ProgressCounter counter(static_cast<int>(runs.size()), progress);
-  const FlyOptions o = SweepFlyOptions(spec, spec.figures);
+  FlyOptions o = SweepFlyOptions(spec, spec.figures);
+  // a grid that flies a library law anywhere flies every point in a child (FlyOptions)
+  for (const SweepRun& r : runs) {
+    if (r.scenario.law) o.isolation = FlyOptions::Isolation::kAll;
+  }
   ParallelFor(static_cast<int>(runs.size()), threads, [&](int i) {
     runs[i].flight = Fly(runs[i].scenario, o);
     counter.Add();

@@ -391,7 +391,7 @@ double FlightCost(const TuneSpec& spec, const Flight& f) {
 namespace {
 
 // With the gains g, or (law_params non-null) the loaded law's parameters.
-Flight FlyWith(const TuneScenario& ts, const Gains& g, StudyPlant plant,
+Flight FlyWith(const TuneSpec& spec, const TuneScenario& ts, const Gains& g, StudyPlant plant,
                const std::map<std::string, double>* law_params = nullptr) {
   Scenario s = ts.scenario;
   if (law_params != nullptr) {
@@ -402,6 +402,7 @@ Flight FlyWith(const TuneScenario& ts, const Gains& g, StudyPlant plant,
   FlyOptions o;
   o.plant = plant;
   o.final_error = false;
+  o.time_limit = spec.time_limit;
   return Fly(s, o);
 }
 
@@ -414,7 +415,7 @@ TuneEvaluation EvaluateGains(const TuneSpec& spec, const Gains& gains, StudyPlan
   e.flights.resize(m);
   e.costs.resize(m);
   ParallelFor(m, threads, [&](int s) {
-    e.flights[s] = FlyWith(spec.scenarios[s], gains, plant);
+    e.flights[s] = FlyWith(spec, spec.scenarios[s], gains, plant);
     e.costs[s] = FlightCost(spec, e.flights[s]);
   });
   for (int s = 0; s < m; ++s) e.cost += spec.scenarios[s].weight * e.costs[s];
@@ -428,7 +429,7 @@ TuneEvaluation EvaluateLawParams(const TuneSpec& spec, const std::map<std::strin
   e.flights.resize(m);
   e.costs.resize(m);
   ParallelFor(m, threads, [&](int s) {
-    e.flights[s] = FlyWith(spec.scenarios[s], spec.start, plant, &params);
+    e.flights[s] = FlyWith(spec, spec.scenarios[s], spec.start, plant, &params);
     e.costs[s] = FlightCost(spec, e.flights[s]);
   });
   for (int s = 0; s < m; ++s) e.cost += spec.scenarios[s].weight * e.costs[s];
@@ -471,8 +472,8 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
     std::vector<char> failed(static_cast<std::size_t>(n) * m, 0);
     ParallelFor(n * m, result.threads, [&](int job) {
       const int i = job / m, s = job % m;
-      const Flight f = law ? FlyWith(spec.scenarios[s], spec.start, spec.plant, &params[i])
-                           : FlyWith(spec.scenarios[s], gains[i], spec.plant);
+      const Flight f = law ? FlyWith(spec, spec.scenarios[s], spec.start, spec.plant, &params[i])
+                           : FlyWith(spec, spec.scenarios[s], gains[i], spec.plant);
       c[job] = FlightCost(spec, f);
       failed[job] = f.ok() ? 0 : 1;
     });

@@ -5,8 +5,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <mutex>
 #include <sstream>
+
+#include "controller/abi/law_call.h"
 
 namespace quadsim {
 namespace {
@@ -28,18 +31,58 @@ bool PlainName(const char* s, bool allow_dash) {
   return true;
 }
 
+// Marks the calling thread as inside `function` of `lib` for the scope (ThisThreadLawCall).
+class InCall {
+ public:
+  InCall(const LawLibrary& lib, const char* function, double t) : site_(ThisThreadLawCall()) {
+    site_->t.store(t, std::memory_order_relaxed);
+    site_->function.store(function, std::memory_order_relaxed);
+    site_->library.store(lib.path().c_str(), std::memory_order_relaxed);
+  }
+  ~InCall() { site_->library.store(nullptr, std::memory_order_relaxed); }
+  InCall(const InCall&) = delete;
+  InCall& operator=(const InCall&) = delete;
+
+ private:
+  LawCallSite* site_;
+};
+
+// What a C++ exception that left a library function says (it must not cross the C ABI: caught
+// here, at the boundary, and reported like any other failure of the law).
+std::string Thrown(const char* function) {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return std::string(function) + " threw a C++ exception: " + e.what();
+  } catch (...) {
+    return std::string(function) + " threw a C++ exception (not a std::exception)";
+  }
+}
+
 // The adapter: one instance of the law per controller (per flight).
 class PluginController : public Controller {
  public:
   PluginController(std::shared_ptr<const LawLibrary> lib, quadsim_law* law)
       : lib_(std::move(lib)), law_(law) {}
-  ~PluginController() override { lib_->functions().destroy(law_); }
+  ~PluginController() override {
+    try {
+      InCall in(*lib_, "quadsim_law_destroy", NAN);
+      lib_->functions().destroy(law_);
+    } catch (...) {
+      // nothing left to report to: the flight is over
+    }
+  }
 
   std::string Name() const override { return lib_->name(); }
   void Reset() override {
     faulted_.store(false);
     fault_.clear();
-    lib_->functions().reset(law_);
+    try {
+      InCall in(*lib_, "quadsim_law_reset", NAN);
+      lib_->functions().reset(law_);
+    } catch (...) {
+      Fail(0.0, Thrown("quadsim_law_reset"));
+    }
   }
 
   ControlOutput Compute(double t, const State& x, const Reference& r,
@@ -50,7 +93,14 @@ class PluginController : public Controller {
     const quadsim_law_reference ref = ToC(r);
     quadsim_law_output o;
     std::memset(&o, 0, sizeof(o));
-    const int rc = lib_->functions().compute(law_, &s, &ref, &o);
+    int rc = 0;
+    try {
+      InCall in(*lib_, "quadsim_law_compute", t);
+      rc = lib_->functions().compute(law_, &s, &ref, &o);
+    } catch (...) {
+      Fail(t, Thrown("quadsim_law_compute"));
+      return out;
+    }
     const double* u = o.kind == QUADSIM_LAW_ROTORS ? o.rotors : o.wrench;
     bool finite = true;
     for (int i = 0; i < 4; ++i) finite = finite && std::isfinite(u[i]);
@@ -87,7 +137,12 @@ class PluginController : public Controller {
     if (faulted_.load(std::memory_order_relaxed)) return;
     const quadsim_law_state s = ToC(t, x, omega);
     const quadsim_law_reference ref = ToC(r);
-    lib_->functions().commit(law_, &s, &ref);
+    try {
+      InCall in(*lib_, "quadsim_law_commit", t);
+      lib_->functions().commit(law_, &s, &ref);
+    } catch (...) {
+      Fail(t, Thrown("quadsim_law_commit"));
+    }
   }
 
   bool Fault(std::string* reason) const override {
@@ -138,6 +193,11 @@ class PluginController : public Controller {
 
 }  // namespace
 
+LawCallSite* ThisThreadLawCall() {
+  static thread_local LawCallSite site;
+  return &site;
+}
+
 quadsim_law_vehicle LawVehicle(const Airframe& a) {
   quadsim_law_vehicle v;
   std::memset(&v, 0, sizeof(v));
@@ -164,7 +224,16 @@ std::shared_ptr<const LawLibrary> LawLibrary::FromFunctions(const LawFunctions& 
                                                            const std::string& label,
                                                            std::string* error) {
   const std::string lib = "control law library '" + label + "': ";
-  const int version = f.abi_version();
+  int version = 0;
+  const char* name = nullptr;
+  size_t count = 0;
+  const quadsim_law_param* p = nullptr;
+  try {
+    version = f.abi_version();
+  } catch (...) {
+    *error = lib + Thrown("quadsim_law_abi_version");
+    return nullptr;
+  }
   if (version != QUADSIM_LAW_ABI_VERSION) {
     *error = lib + "quadsim_law_abi_version() returned " + std::to_string(version) +
              ", this quadsim speaks version " + std::to_string(QUADSIM_LAW_ABI_VERSION) +
@@ -174,14 +243,23 @@ std::shared_ptr<const LawLibrary> LawLibrary::FromFunctions(const LawFunctions& 
   std::shared_ptr<LawLibrary> out(new LawLibrary());
   out->path_ = label;
   out->f_ = f;
-  const char* name = f.name();
+  try {
+    name = f.name();
+  } catch (...) {
+    *error = lib + Thrown("quadsim_law_name");
+    return nullptr;
+  }
   if (!PlainName(name, true)) {
     *error = lib + "quadsim_law_name() must return 1 to 64 letters, digits, '_' or '-'";
     return nullptr;
   }
   out->name_ = name;
-  size_t count = 0;
-  const quadsim_law_param* p = f.params(&count);
+  try {
+    p = f.params(&count);
+  } catch (...) {
+    *error = lib + Thrown("quadsim_law_params");
+    return nullptr;
+  }
   if (count > 1000 || (count > 0 && p == nullptr)) {
     *error = lib + "quadsim_law_params() returned " + std::to_string(count) +
              " parameters" + (p == nullptr ? " and a null list" : " (at most 1000)");
@@ -300,8 +378,15 @@ std::unique_ptr<Controller> LawLibrary::MakeController(
   const quadsim_law_vehicle vehicle = LawVehicle(airframe);
   char message[512];
   message[0] = '\0';
-  quadsim_law* law = f_.create(&vehicle, names.data(), values.data(), values.size(), message,
-                               sizeof(message));
+  quadsim_law* law = nullptr;
+  try {
+    InCall in(*this, "quadsim_law_create", NAN);
+    law = f_.create(&vehicle, names.data(), values.data(), values.size(), message,
+                    sizeof(message));
+  } catch (...) {
+    *error = "control law library '" + path_ + "': " + Thrown("quadsim_law_create");
+    return nullptr;
+  }
   message[sizeof(message) - 1] = '\0';
   if (law == nullptr) {
     *error = "control law library '" + path_ + "': quadsim_law_create refused: " +

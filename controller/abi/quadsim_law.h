@@ -9,8 +9,20 @@
  * linkage, under exactly these names. quadsim refuses (exit status 2, naming the library and the
  * symbol or key) a library that does not load, lacks a symbol, reports another ABI version,
  * declares a bad parameter list, or is given a parameter it does not declare or outside the
- * declared bounds. A compute that returns a non-finite number ends the flight with status
- * "error" (a result, never a crash).
+ * declared bounds. quadsim asks compute once at the initial state before flying: a non-finite
+ * command, an unknown output kind or a C++ exception there is refused the same way; later it
+ * ends the flight with status "diverged", the reason naming the library and the function (a
+ * result, never a crash). Diagnostics (euler_desired, sliding) that are not finite are logged
+ * as 0.
+ *
+ * A C++ exception must not leave these functions; one that does is caught at the boundary: from
+ * create it is a refusal (exit 2, its message), from compute, commit or reset it ends the flight
+ * as above. The library runs inside quadsim's process, with its rights, like a MuJoCo plugin: a
+ * scenario that names one runs that native code and must be trusted like an executable. A crash
+ * in it (SIGSEGV, SIGBUS, SIGABRT, ...) ends `quadsim run` with a message naming the library,
+ * the function and the flight time (the partial outputs removed), and costs a study only that
+ * flight (studies fly library laws in forked processes); a call that never returns is stopped
+ * by the flight's time limit (`--time-limit`, docs/own-law.md).
  *
  * Calling contract (the same as the built-in laws', controller/control/flight_loop.h):
  *

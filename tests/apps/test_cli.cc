@@ -3,8 +3,14 @@
 // write timeseries.csv / metrics.json with the contract's columns and fields and the figures at
 // their documented pixel sizes; a diverging flight is a result (exit 0), not a crash; the same
 // scenario twice gives the same metrics.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include <fcntl.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -70,13 +76,24 @@ TEST(Cli, ShortRunWritesTheSpecContract) {
   const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video --out " + Q(out) +
                            " --set duration=1.5 --set mass=2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Not a terminal: no progress or summary on stderr, and no libx264/libav chatter; only the
-  // run's warnings, always printed (the set point's sign() at stage timing, docs/control.md).
-  std::istringstream lines(r.output);
-  for (std::string line; std::getline(lines, line);) {
-    EXPECT_EQ(line.rfind("quadsim: setpoint: warning: control_rate: stage with sign()", 0), 0u)
-        << line;
-  }
+  // Not a terminal: no live progress or summary table, and no libx264/libav chatter, but the
+  // run's warnings (the set point's sign() at stage timing, docs/control.md; ideal actuation
+  // flew infeasible commands: the 2 kg take-off asks for more than the rotors give), the note
+  // of the overridden mass and the final one-line status (apps/cli/console.h); before, nothing.
+  std::vector<std::string> said;
+  std::stringstream ls(r.output);
+  for (std::string l; std::getline(ls, l);) said.push_back(l);
+  ASSERT_EQ(said.size(), 4u) << r.output;
+  EXPECT_EQ(said[0].rfind("quadsim: setpoint: warning: control_rate: stage with sign()", 0), 0u)
+      << said[0];
+  EXPECT_EQ(said[1].rfind("quadsim: setpoint: the scenario overrides the model's mass", 0), 0u)
+      << said[1];
+  EXPECT_EQ(said[2].rfind("quadsim: setpoint: warning: infeasible rotor commands: ", 0), 0u)
+      << said[2];
+  EXPECT_NE(said[2].find("not a physical flight"), std::string::npos) << said[2];
+  EXPECT_EQ(said[3].rfind("quadsim: setpoint: ok, IAE total ", 0), 0u) << said[3];
+  EXPECT_NE(said[3].find("1.50 s simulated"), std::string::npos) << said[3];
+  EXPECT_NE(said[3].find("; outputs in " + out), std::string::npos) << said[3];
 
   // timeseries.csv: the docs/contracts.md columns, 1 kHz rows by default (dt 1e-3): 1501 rows.
   std::ifstream csv(out + "/timeseries.csv");
@@ -236,6 +253,134 @@ TEST(Cli, SameScenarioTwiceGivesIdenticalMetrics) {
   sa << a.rdbuf();
   sb << b.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
+}
+
+// ---- a CLI that talks in scripts (issue 21 item 7): stderr is a pipe in every test here
+
+TEST(Cli, InAScriptProgressComesAsLinesAndQuietKeepsOnlyTheStatus) {
+  TempDir tmp;
+  const std::string run = "run " + Q(kSetpoint) + " --no-video --set duration=1 --set "
+                          "figures.enabled=false --out " + Q(tmp.Path("out"));
+  // every 0 s instead of every 5 s, so that a short flight shows its progress lines
+  const std::string env = "QUADSIM_PROGRESS_EVERY=0 timeout -s KILL 60 " + Q(kBinary) + " ";
+  Result r = testing_util::Shell(env + run + " 2>&1 </dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("quadsim: setpoint: sim "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << "a terminal's live line in a pipe";
+  EXPECT_NE(r.output.find("quadsim: setpoint: ok, IAE total "), std::string::npos) << r.output;
+  r = testing_util::Shell(env + run + " -q 2>&1 </dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find(" sim "), std::string::npos) << r.output;
+  // warnings (here: ideal actuation flew infeasible commands) and the status line stay
+  EXPECT_NE(r.output.find("quadsim: setpoint: warning: infeasible rotor commands"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("\nquadsim: setpoint: ok, IAE total "), std::string::npos) << r.output;
+}
+
+TEST(Cli, VersionNamesQuadsimAndMujoco) {
+  const Result r = Quadsim("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("quadsim 0.", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("(MuJoCo 2.2.2)"), std::string::npos) << r.output;
+}
+
+// ---- the --out folder (issue 21 items 4 and 5; apps/cli/out_dir.h)
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A file of the user's where an output would go is never replaced: exit 2 naming it, nothing
+// written (before: exit 0 and the file replaced). A run's own outputs are replaced by the next.
+TEST(Cli, AUsersFileInTheOutputFolderIsNeverReplaced) {
+  TempDir tmp;
+  const std::string out = tmp.Path("o");
+  fs::create_directories(out);
+  std::ofstream(out + "/timeseries.csv") << "mine\n";
+  const std::string run = "run " + Q(kSetpoint) + " --no-video -q --set duration=0.2 --set "
+                          "figures.enabled=false --out " + Q(out);
+  Result r = Quadsim(run);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(out + "/timeseries.csv: exists and was not written by an earlier "
+                                "quadsim run"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("key '--out'"), std::string::npos) << r.output;
+  EXPECT_EQ(ReadFile(out + "/timeseries.csv"), "mine\n");
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+  for (const auto& f : Listing(out)) EXPECT_EQ(f, "timeseries.csv");
+  // moved away: the run writes, and a second run replaces its own files
+  fs::rename(out + "/timeseries.csv", tmp.Path("mine.csv"));
+  ASSERT_EQ(Quadsim(run).exit_code, 0);
+  r = Quadsim(run);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/metrics.json"));
+}
+
+// The staging folder of a run whose process no longer exists (killed with SIGKILL) is removed
+// by the next run into the folder; a live process's is kept.
+TEST(Cli, TheNextRunRemovesTheStagingOfADeadRun) {
+  TempDir tmp;
+  const std::string out = tmp.Path("o");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  ASSERT_GT(dead, 0);
+  waitpid(dead, nullptr, 0);
+  const std::string stale = out + "/.quadsim-partial." + std::to_string(dead) + ".0";
+  const std::string live = out + "/.quadsim-partial." + std::to_string(getpid()) + ".0";
+  fs::create_directories(stale + "/sub");
+  std::ofstream(stale + "/sub/timeseries.csv.tmp") << "1,2\n";
+  fs::create_directories(live);
+  const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video -q --set duration=0.2 --set "
+                           "figures.enabled=false --out " + Q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+}
+
+// SIGINT and SIGTERM end a run through the failure path: staging removed (and the output
+// folder, which the run created), one line naming the signal, exit status 130 and 143.
+TEST(Cli, SigintAndSigtermRemoveThePartialOutputsAndExit130And143) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    TempDir tmp;
+    const std::string out = tmp.Path("o"), log = tmp.Path("stderr.txt");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, STDERR_FILENO);
+      signal(SIGINT, SIG_DFL);
+      execl(kBinary.c_str(), kBinary.c_str(), "run", kSetpoint.c_str(), "--no-video", "-q",
+            "--set", "duration=600", "--out", out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // wait until the run writes into its staging folder, then interrupt it
+    bool staged = false;
+    for (int i = 0; i < 600 && !staged; ++i) {
+      for (const auto& f : Listing(out)) {
+        if (f.rfind(".quadsim-partial.", 0) == 0 && !Listing(out + "/" + f).empty()) {
+          staged = true;
+        }
+      }
+      if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(staged);
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_NE(ReadFile(log).find(std::string("quadsim: interrupted (") +
+                                 (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                                 "): stopped, partial outputs removed\n"),
+              std::string::npos)
+        << ReadFile(log);
+    EXPECT_FALSE(fs::exists(out)) << "partial outputs left";
+  }
 }
 
 }  // namespace

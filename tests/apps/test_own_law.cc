@@ -17,7 +17,9 @@
 
 #include "apps/io/scenario.h"
 #include "apps/run/runner.h"
+#include "apps/study/isolated_flight.h"
 #include "apps/study/studies.h"
+#include "apps/study/study_sweep.h"
 #include "apps/study/study_compare.h"
 #include "apps/study/study_tune.h"
 #include "controller/abi/law_library.h"
@@ -154,6 +156,9 @@ std::vector<BadCase> BadCases() {
       {"not_a_library", lib("notlib.so"), "", "controller.plugin", "cannot load", ":2:"},
       {"wrong_version", lib(Bad("version")), "", "controller.plugin", "quadsim_law_abi_version",
        ":2:"},
+      // a library built against an older header is refused too, not only a newer one
+      {"older_version", lib(Bad("old")), "", "controller.plugin",
+       "quadsim_law_abi_version() returned 0, this quadsim speaks version 1", ":2:"},
       {"missing_symbol", lib(Bad("symbol")), "", "controller.plugin", "'quadsim_law_commit'",
        ":2:"},
       {"bad_declaration", lib(Bad("params")), "", "controller.plugin", "quadsim_law_params",
@@ -168,6 +173,11 @@ std::vector<BadCase> BadCases() {
       {"gains_with_plugin", lib(Bad("nan_later")), "gains_override: {c_x: 1}\n",
        "gains_override", "controller.params", ":4:"},
       {"create_refuses", lib(Bad("create")), "", "controller", "quadsim_law_create", ""},
+      // an exception is caught where it leaves the library, never an internal error (exit 1)
+      {"create_throws", lib(Bad("throw_create")), "", "controller",
+       "libbad_law_throw_create.so': quadsim_law_create threw a C++ exception: gain table has 3 "
+       "rows, expected 4",
+       ""},
       {"nan_at_start", lib(Bad("nan_start")), "", "controller.plugin",
        "quadsim_law_compute returned a non-finite wrench", ""},
   };
@@ -210,6 +220,173 @@ TEST(OwnLaw, NonFiniteCommandMidFlightEndsTheFlight) {
   EXPECT_NE(reason.find("libbad_law_nan_later.so"), std::string::npos) << reason;
   EXPECT_NE(reason.find("quadsim_law_compute"), std::string::npos) << reason;
   EXPECT_EQ(m["controller"], "bad");
+}
+
+// A C++ exception out of compute is caught at the ABI boundary: the flight ends "diverged" at
+// the step whose stage threw, the reason naming the library, the function and the message
+// (before: the exception reached main, exit 1 "internal error", nothing written).
+TEST(OwnLaw, ExceptionFromComputeMidFlightEndsTheFlightDiverged) {
+  TempDir tmp("quadsim_own_law");
+  tmp.Write("throw.yaml", "duration: 1\ncontroller: {plugin: '" + Bad("throw") +
+                              "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+  const Result r = Quadsim("run throw.yaml --quiet --out out", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(tmp.Path("out/metrics.json"));
+  const nlohmann::json m = nlohmann::json::parse(in);
+  EXPECT_EQ(m["status"], "diverged");
+  EXPECT_NEAR(m["status_time"].get<double>(), 0.049, 1e-9);  // as the NaN case above
+  const std::string reason = m["status_reason"];
+  EXPECT_NE(reason.find("libbad_law_throw.so"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("quadsim_law_compute threw a C++ exception: matrix not invertible"),
+            std::string::npos)
+      << reason;
+}
+
+// ---- a law that crashes or never returns (it runs inside the process)
+
+// A scenario of 1 s with the bad law `kind`, no video or figures.
+std::string BadScenario(const TempDir& tmp, const std::string& kind) {
+  return tmp.Write(kind + ".yaml", "duration: 1\ncontroller: {plugin: '" + Bad(kind) +
+                                       "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct CrashCase {
+  const char* kind;
+  const char* signal;  // as the message names it
+};
+
+class CrashingLaw : public ::testing::TestWithParam<CrashCase> {};
+
+// quadsim run: the process says which library crashed, in which call and at which flight time,
+// and its partial outputs go (the output folder too, which the run created); before, the
+// process died with no word and left .quadsim-partial.* behind.
+TEST_P(CrashingLaw, RunSaysWhichLibraryCallAndTimeAndRemovesItsStaging) {
+  TempDir tmp("quadsim_own_law");
+  BadScenario(tmp, GetParam().kind);
+  const Result r =
+      Quadsim("run " + std::string(GetParam().kind) + ".yaml --quiet --out out", tmp.path());
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  // the law's stages reach t = 0.05 s at the last RK4 stage of the step from 0.049 s
+  EXPECT_NE(r.output.find("quadsim: control law library '" + Bad(GetParam().kind) +
+                          "' crashed (" + GetParam().signal +
+                          ") in quadsim_law_compute at t = 0.05 s; partial outputs removed"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(tmp.Path("out"))) << "the staging folder or the new --out stayed";
+}
+
+// A study: the crash costs its flight, not the campaign (flights of a library law fly in a
+// forked child, apps/study/isolated_flight.h); runs.csv says why, with the flight time.
+TEST_P(CrashingLaw, CostsASweepOnlyItsFlight) {
+  TempDir tmp("quadsim_own_law");
+  BadScenario(tmp, GetParam().kind);
+  tmp.Write("sweep.yaml", "base: " + std::string(GetParam().kind) +
+                              ".yaml\nplant: analytic\nfigures: false\ngrid: {mass: [1.5, 2]}\n");
+  const Result r = Quadsim("sweep sweep.yaml --quiet --threads 2 --out sw", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string runs = ReadText(tmp.Path("sw/runs.csv"));
+  std::stringstream lines(runs);
+  std::string header, line;
+  std::getline(lines, header);
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",error,0.05,"), std::string::npos) << line;
+    EXPECT_NE(line.find("crashed (" + std::string(GetParam().signal) +
+                        ") in quadsim_law_compute at t = 0.05 s"),
+              std::string::npos)
+        << line;
+    EXPECT_NE(line.find("libbad_law_" + std::string(GetParam().kind) + ".so"),
+              std::string::npos)
+        << line;
+  }
+  EXPECT_EQ(rows, 2) << runs;
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, CrashingLaw,
+                         ::testing::Values(CrashCase{"segv", "SIGSEGV, segmentation fault"},
+                                           CrashCase{"abort", "SIGABRT, abort"}),
+                         [](const auto& info) { return std::string(info.param.kind); });
+
+// A compute that never returns: `run` stops at the flight's time limit naming the library and
+// where it is stuck (exit 1, staging removed); a sweep's flight ends "error" at it and the
+// others fly on.
+TEST(OwnLaw, ACallThatNeverReturnsIsStoppedByTheTimeLimit) {
+  TempDir tmp("quadsim_own_law");
+  BadScenario(tmp, "hang");
+  Result r = Quadsim("run hang.yaml --quiet --time-limit 1 --out out", tmp.path());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("control law library '" + Bad("hang") +
+                          "': the flight was not over after its time limit of 1 s wall "
+                          "(--time-limit), stuck in quadsim_law_compute at t = 0.05 s; partial "
+                          "outputs removed"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(tmp.Path("out")));
+
+  tmp.Write("base.yaml", "duration: 0.5\ncontroller: {plugin: '" + kSta +
+                             "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+  tmp.Write("sweep.yaml",
+            "base: base.yaml\nplant: analytic\nfigures: false\n"
+            "grid: {\"controller.plugin\": ['" + kSta + "', '" + Bad("hang") + "']}\n");
+  r = Quadsim("sweep sweep.yaml --quiet --threads 2 --time-limit 1 --out sw", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string runs = ReadText(tmp.Path("sw/runs.csv"));
+  EXPECT_NE(runs.find(",sta,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find(",ok,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("the flight was not over after its time limit of 1 s wall"),
+            std::string::npos)
+      << runs;
+}
+
+// A flight in a forked child is the same flight: every field of the Flight (metrics, status,
+// trace) bit for bit as in the process, on both plants, for a good law and for one that ends
+// "diverged" mid-flight (tolerance none: the child runs the same code on the same inputs).
+TEST(OwnLaw, AnIsolatedFlightIsBitForBitTheFlightInTheProcess) {
+  for (const std::string& lib : {kSta, Bad("nan_later")}) {
+    for (StudyPlant plant : {StudyPlant::kAnalytic, StudyPlant::kMujoco}) {
+      const Scenario s = LoadScenario(kSource + "/apps/scenarios/circle.yaml",
+                       {"controller={plugin: '" + lib + "'}", "switching=~", "duration=1",
+                        "video.enabled=false", "figures.enabled=false"});
+      FlyOptions o;
+      o.plant = plant;
+      o.trace_dt = 0.01;
+      o.isolation = FlyOptions::Isolation::kNone;
+      Flight in = Fly(s, o);
+      o.isolation = FlyOptions::Isolation::kAll;
+      Flight out = Fly(s, o);
+      EXPECT_EQ(in.status, out.status) << lib;
+      EXPECT_EQ(in.status_reason, out.status_reason) << lib;
+      // the good law flies the second with a trace row every 10 ms; the NaN law ends at 0.049 s
+      EXPECT_GT(out.trace.rows(), lib == kSta ? 100u : 4u);
+      in.wall_time = out.wall_time = 0.0;  // the one field that is not a result
+      EXPECT_EQ(EncodeFlight(in), EncodeFlight(out)) << lib << " on " << ToString(plant);
+      Flight back;
+      ASSERT_TRUE(DecodeFlight(EncodeFlight(out), &back));
+      EXPECT_EQ(EncodeFlight(back), EncodeFlight(out));
+    }
+  }
+}
+
+// A sweep of a library law (isolated flights) gives the same runs.csv on 1 and 2 threads.
+TEST(OwnLaw, AnIsolatedSweepIsTheSameOnOneAndTwoThreads) {
+  TempDir tmp("quadsim_own_law");
+  tmp.Write("base.yaml", "duration: 1\ncontroller: {plugin: '" + kSta +
+                             "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
+  tmp.Write("sweep.yaml", "base: base.yaml\nplant: mujoco\nfigures: false\n"
+                          "grid: {mass: [1.5, 2, 2.5]}\n");
+  ASSERT_EQ(Quadsim("sweep sweep.yaml -q --threads 1 --out one", tmp.path()).exit_code, 0);
+  ASSERT_EQ(Quadsim("sweep sweep.yaml -q --threads 2 --out two", tmp.path()).exit_code, 0);
+  const std::string one = ReadText(tmp.Path("one/runs.csv"));
+  EXPECT_EQ(one, ReadText(tmp.Path("two/runs.csv")));
+  EXPECT_NE(one.find(",sta,"), std::string::npos) << one;
 }
 
 // ---- studies

@@ -112,6 +112,33 @@ def test_a_python_law_flies_the_set_point(scenarios):
     assert err[-2000:].max() < 0.02
 
 
+class StopsAt:
+    """The PD law until t = 0.05 s, then raises `exc` from compute."""
+    name = "stops"
+
+    def __init__(self, vehicle, exc):
+        self.pd, self.exc = PdLaw(vehicle), exc
+
+    def compute(self, x, r):
+        if x["t"] >= 0.05:
+            raise self.exc
+        return self.pd.compute(x, r)
+
+
+@pytest.mark.parametrize("exc", [KeyboardInterrupt(), SystemExit(3)])
+def test_ctrl_c_or_sys_exit_in_a_python_law_propagates(scenarios, exc):
+    # given a law that raises KeyboardInterrupt or SystemExit mid-flight
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=1"])
+    law = StopsAt(quadsim.Env(s).vehicle(), exc)
+    # then quadsim.run raises it again (before: a Run with status "error")
+    with pytest.raises(type(exc)):
+        quadsim.run(s, law=law)
+    # and any other exception is still a failed flight
+    r = quadsim.run(s, law=StopsAt(quadsim.Env(s).vehicle(), ValueError("bad gain")))
+    assert r.status == "error"
+    assert "bad gain" in r.error
+
+
 def test_a_python_law_in_the_step_env_flies_the_set_point(scenarios):
     s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), QUIET + ["duration=8"])
     env = quadsim.Env(s, action="wrench")
