@@ -14,6 +14,7 @@
 #include "apps/io/data_dir.h"
 #include "apps/io/input_reader.h"
 #include "apps/io/mjcf_files.h"
+#include "controller/estimation/raw_sensors.h"
 #include "controller/sim/flight.h"
 #include "controller/trajectory/trajectories.h"
 
@@ -438,13 +439,29 @@ Eigen::Vector3d SensorAxes(InputReader& r, const std::string& k, const Eigen::Ve
 
 // sensors: perfect | PRESET | {preset: PRESET, seed: N, position|velocity|attitude|rates:
 // {rate, latency, noise, bias, random_walk}} (docs/sensors.md). Checked against the plant step dt.
-SensorConfig ReadSensors(InputReader& parent, unsigned long long seed, double dt) {
+SensorConfig ReadSensors(InputReader& parent, unsigned long long seed, double dt,
+                         std::string* rig) {
   SensorConfig c;
   c.seed = seed;
   const YAML::Node n = parent.Get("sensors");
   if (!n.IsDefined()) return c;
   if (n.IsScalar()) {
-    SensorPreset(parent.Choice("sensors", "perfect", SensorPresetNames()), &c);
+    // a measured-state preset or a raw-sensor rig (docs/sensors.md)
+    std::vector<std::string> names = SensorPresetNames();
+    for (const std::string& r : RawRigNames()) names.push_back(r);
+    const std::string name = parent.Choice("sensors", "perfect", names);
+    RawSensorConfig raw;
+    if (RawRig(name, &raw)) {
+      *rig = name;
+      const std::string error = ValidateRawSensorConfig(raw, dt);
+      if (!error.empty()) {
+        std::ostringstream os;
+        os << error << " (the rig's value, with dt = " << dt << " s)";
+        parent.Fail("sensors", n, os.str());
+      }
+      return c;
+    }
+    SensorPreset(name, &c);
   } else {
     InputReader r = parent.Sub(n, "sensors");
     if (r.Has("preset")) {
@@ -629,8 +646,19 @@ Scenario ReadScenario(InputReader r) {
   s.faults = ReadFaults(r);
   s.integrator = r.Choice("integrator", "rk4", {"rk4", "euler"});
   ReadControlTiming(r, &s);
-  s.sensors = ReadSensors(r, s.seed, s.dt);
-  if (!s.sensors.Perfect() && s.control_rate == 0.0) {
+  s.sensors = ReadSensors(r, s.seed, s.dt, &s.rig);
+  s.estimator = r.Choice("estimator", "truth", {"truth", "complementary", "ekf"});
+  if (s.rig.empty() && s.estimator != "truth") {
+    r.Fail("estimator", root["estimator"],
+           "'" + s.estimator + "' needs raw sensors: set 'sensors' to a rig (pose_imu | "
+           "gnss_imu; docs/sensors.md)");
+  }
+  if (!s.rig.empty() && s.estimator == "truth") {
+    r.Fail("sensors", root["sensors"],
+           "the rig '" + s.rig + "' gives raw samples, which the law cannot read: set "
+           "'estimator' to complementary or ekf");
+  }
+  if ((!s.sensors.Perfect() || !s.rig.empty()) && s.control_rate == 0.0) {
     const YAML::Node& sn = root["sensors"];
     r.Fail("sensors", sn.IsDefined() ? sn : root,
            "a sensor other than perfect needs a sampled controller: set 'control_rate' to a rate "

@@ -103,6 +103,11 @@ struct Scenario {
   // `sensors`: what the controller reads (controller/sensors/, docs/sensors.md); perfect (the
   // true state) by default. Anything else needs a control_rate.
   SensorConfig sensors;
+  // `sensors: pose_imu | gnss_imu` (a raw-sensor rig, controller/estimation/raw_sensors.h) with
+  // `estimator: complementary | ekf`: the law reads the estimator's state. Empty rig = none
+  // (`estimator: truth`, the default). Needs a control_rate.
+  std::string rig;
+  std::string estimator = "truth";  // truth | complementary | ekf
   InitialSpec initial;
   VideoSpec video;
   bool figures = true;

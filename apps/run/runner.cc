@@ -19,6 +19,7 @@
 #include "apps/run/model_cache.h"
 #include "apps/run/video_module.h"
 #include "controller/control/flight_loop.h"
+#include "controller/estimation/estimator.h"
 #include "controller/sensors/measured_state.h"
 #include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
@@ -491,7 +492,8 @@ std::vector<double> TimeSeries::Column(const std::string& name) const {
 
 std::vector<std::string> TimeSeriesGroups(const Scenario& s) {
   std::vector<std::string> groups;  // OptionalColumnGroups() names, one line per feature
-  if (!s.sensors.Perfect()) groups.push_back("measured");
+  // with a rig the measured state is the estimator's (what the law read)
+  if (!s.sensors.Perfect() || !s.rig.empty()) groups.push_back("measured");
   if (s.battery) groups.push_back("battery");
   return groups;
 }
@@ -511,8 +513,19 @@ void CheckBattery(const Scenario& s, const Airframe& airframe) {
 }  // namespace
 
 std::unique_ptr<StateSensor> MakeSensor(const Scenario& s) {
-  if (s.sensors.Perfect()) return nullptr;
   std::string error;
+  if (!s.rig.empty()) {  // raw sensors and an estimator (controller/estimation/estimator.h)
+    RawSensorConfig raw;
+    RawRig(s.rig, &raw);
+    raw.seed = s.sensors.seed;
+    const EstimatorKind kind =
+        s.estimator == "ekf" ? EstimatorKind::kEkf : EstimatorKind::kComplementary;
+    std::unique_ptr<EstimatedStateSensor> sensor =
+        EstimatedStateSensor::Create(raw, kind, s.dt, &error);
+    if (!sensor) throw ScenarioError(s.file + ": key 'sensors': " + error);
+    return sensor;
+  }
+  if (s.sensors.Perfect()) return nullptr;
   std::unique_ptr<MeasuredStateSensor> sensor =
       MeasuredStateSensor::Create(s.sensors, s.dt, &error);
   if (!sensor) throw ScenarioError(s.file + ": key 'sensors': " + error);

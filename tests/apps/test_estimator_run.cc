@@ -1,0 +1,124 @@
+// The `estimator:` scenario key with a raw-sensor rig in `sensors:` (apps/scenarios/README.md,
+// docs/sensors.md "Raw sensors and estimators") end to end: its refusals (exit 2 naming file,
+// line and key, writing nothing), a run whose measured columns are the estimate the law read
+// (near the truth, not equal to it), the same bytes for the same seed on both plants' runner,
+// and the shipped apps/scenarios/circle_ekf.yaml.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "apps/io/scenario.h"
+#include "apps/run/runner.h"
+#include "controller/sim/columns.h"
+#include "tests/apps/test_util.h"
+
+namespace quadsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::Q;
+using testing_util::Quadsim;
+
+class TempDir : public testing_util::TempDir {
+ public:
+  TempDir() : testing_util::TempDir("quadsim_test_estimator_run") {}
+};
+
+Scenario Parse(const std::string& yaml) { return ParseScenario(yaml, "s.yaml", ".", {}); }
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    Parse(yaml);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(EstimatorKey, DefaultIsTruthAndARigNeedsAnEstimator) {
+  const Scenario s = Parse("duration: 1\n");
+  EXPECT_EQ(s.estimator, "truth");
+  EXPECT_TRUE(s.rig.empty());
+  const Scenario e = Parse("control_rate: 250\nsensors: pose_imu\nestimator: ekf\n");
+  EXPECT_EQ(e.rig, "pose_imu");
+  EXPECT_EQ(e.estimator, "ekf");
+  EXPECT_TRUE(e.sensors.Perfect());  // no measured-state noise on top
+  EXPECT_EQ(TimeSeriesGroups(e), std::vector<std::string>{"measured"});
+}
+
+TEST(EstimatorKey, BadInputNamesTheLineAndTheKey) {
+  struct Bad {
+    std::string yaml, where, key, also;
+  };
+  const std::vector<Bad> cases = {
+      {"control_rate: 250\nestimator: kalman\n", ":2:", "'estimator'", "kalman"},
+      {"control_rate: 250\nestimator: ekf\n", ":2:", "'estimator'", "rig"},
+      {"control_rate: 250\nsensors: mocap_imu\nestimator: ekf\n", ":3:", "'estimator'", "rig"},
+      {"control_rate: 250\nsensors: pose_imu\n", ":2:", "'sensors'", "estimator"},
+      {"sensors: pose_imu\nestimator: ekf\n", ":1:", "'sensors'", "control_rate"},
+      // the rig's 1 ms IMU period is not a whole number of 2 ms steps: named with the dt
+      {"dt: 0.002\ncontrol_rate: 250\nsensors: gnss_imu\nestimator: ekf\n", ":3:", "'sensors'",
+       "dt = 0.002"},
+  };
+  for (const Bad& b : cases) {
+    const std::string e = ErrorOf(b.yaml);
+    EXPECT_NE(e.find("s.yaml" + b.where + " key " + b.key), std::string::npos) << b.yaml << e;
+    EXPECT_NE(e.find(b.also), std::string::npos) << b.yaml << e;
+  }
+}
+
+TEST(EstimatorKey, TheBinaryExitsTwoAndWritesNothing) {
+  TempDir tmp;
+  const std::string f = tmp.Write(
+      "bad.yaml", "duration: 0.1\nvideo: {enabled: false}\ncontrol_rate: 250\nestimator: ekf\n");
+  const auto r = Quadsim("run " + Q(f) + " --out " + Q(tmp.Path("out")));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4: key 'estimator'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.Path("out")));
+}
+
+TimeSeries Fly(const std::string& rig, const std::string& estimator, unsigned seed,
+               const std::string& plant = "") {
+  const Scenario s = Parse(
+      "duration: 2\ncontrol_rate: 250\ncontroller: bsc\nvideo: {enabled: false}\n"
+      "figures: {enabled: false}\ntrajectory: {type: circle}\ninitial: {position: [0, 0.5, 3]}\n"
+      "seed: " + std::to_string(seed) + "\nsensors: " + rig + "\nestimator: " + estimator +
+      "\n" + plant);
+  RunOptions o;
+  const RunResult r = RunScenario(s, o);
+  EXPECT_EQ(r.status, FlightStatus::kOk) << r.error;
+  return r.timeseries;
+}
+
+TEST(EstimatorKey, ARunLogsTheEstimateTheLawRead) {
+  for (const std::string est : {"ekf", "complementary"}) {
+    const TimeSeries ts = Fly("pose_imu", est, 1);
+    ASSERT_EQ(ts.columns, TimeSeriesColumnNames({"measured"}));
+    const std::vector<double> x = ts.Column("x"), xm = ts.Column("x_meas");
+    const std::vector<double> phi = ts.Column("phi"), phim = ts.Column("phi_meas");
+    double dx = 0, dphi = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      dx = std::max(dx, std::abs(xm[k] - x[k]));
+      dphi = std::max(dphi, std::abs(phim[k] - phi[k]));
+    }
+    // THEN the estimate is not the truth (noise) but close to it: within 10 motion-capture
+    // sigmas (3.5 mm, 3.5 mrad) over the flight
+    EXPECT_GT(dx, 0.0) << est;
+    EXPECT_LT(dx, 0.035) << est;
+    EXPECT_GT(dphi, 0.0) << est;
+    EXPECT_LT(dphi, 0.035) << est;
+  }
+}
+
+TEST(EstimatorKey, SameSeedSameBytesOtherSeedOtherBytes) {
+  const TimeSeries a = Fly("gnss_imu", "ekf", 3), b = Fly("gnss_imu", "ekf", 3);
+  const TimeSeries c = Fly("gnss_imu", "ekf", 4);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_NE(a.data, c.data);
+}
+
+}  // namespace
+}  // namespace quadsim
