@@ -25,6 +25,10 @@
     <numeric name="quadsim_motor_a2" data="0.0042935"/>   <!-- 1/rad -->
     <numeric name="quadsim_motor_d" data="9004.8"/>     <!-- rad/(s^2 V) -->
     <numeric name="quadsim_v_max" data="4.2"/>         <!-- V, supply -->
+    <!-- Aerodynamics, used only by scenarios with an `air` map (models/README.md: sources) -->
+    <numeric name="quadsim_drag_body" data="6e-4 6e-4 1.3e-3"/> <!-- N/(m/s)^2, C = diag(cx cy cz), body frame -->
+    <numeric name="quadsim_drag_rotor" data="1.025e-6"/>         <!-- N/((rad/s)(m/s)), H-force -->
+    <numeric name="quadsim_rotor_radius" data="0.0225"/>       <!-- m, ground effect -->
   </custom>
 
   <asset>

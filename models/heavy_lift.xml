@@ -25,6 +25,10 @@
     <numeric name="quadsim_motor_a2" data="0.0099842"/>   <!-- 1/rad -->
     <numeric name="quadsim_motor_d" data="73.859"/>     <!-- rad/(s^2 V) -->
     <numeric name="quadsim_v_max" data="44.4"/>         <!-- V, supply -->
+    <!-- Aerodynamics, used only by scenarios with an `air` map (models/README.md: sources) -->
+    <numeric name="quadsim_drag_body" data="0.09 0.09 0.2"/> <!-- N/(m/s)^2, C = diag(cx cy cz), body frame -->
+    <numeric name="quadsim_drag_rotor" data="1.8e-3"/>         <!-- N/((rad/s)(m/s)), H-force -->
+    <numeric name="quadsim_rotor_radius" data="0.3556"/>       <!-- m, ground effect -->
   </custom>
 
   <asset>

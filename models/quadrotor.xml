@@ -23,7 +23,7 @@
     <numeric name="quadsim_motor_d" data="280.19"/>          <!-- rad/(s^2 V), (3.42) -->
     <numeric name="quadsim_v_max" data="0"/>                 <!-- V; 0 = steady voltage at omega_max -->
     <!-- Aerodynamics, used only by scenarios with an `air` map (models/README.md: sources) -->
-    <numeric name="quadsim_drag_body" data="0.03 0.03 0.05"/> <!-- N/(m/s)^2 per body axis -->
+    <numeric name="quadsim_drag_body" data="0.03 0.03 0.05"/> <!-- N/(m/s)^2, C = diag(cx cy cz), body frame -->
     <numeric name="quadsim_drag_rotor" data="7e-5"/>         <!-- N/((rad/s)(m/s)), H-force -->
     <numeric name="quadsim_rotor_radius" data="0.12"/>       <!-- m, ground effect -->
   </custom>

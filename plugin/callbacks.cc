@@ -35,9 +35,13 @@ inline int HeaderActuator(const mjModel* m) {
   return -1;
 }
 
+// GetContext's read, inline: the callbacks below ask for the context several times per stage
+// (ActBias once per rotor), and an out-of-line call costs more than the read.
 inline RunContext* ContextOf(const mjModel* m, const mjData* d) {
   if (m->nuserdata < 1) return nullptr;
-  return GetContext(d);
+  RunContext* ctx = nullptr;
+  std::memcpy(&ctx, d->userdata, sizeof(ctx));
+  return ctx;
 }
 
 // The run's rotor faults, or null (none, or no context).
@@ -128,11 +132,21 @@ void ApplyAero(const mjModel* m, mjData* d, const RunContext& ctx, const mjtNum*
   mj_applyFT(m, d, force, torque, point, body, d->qfrc_passive);
 }
 
-// mjcb_passive: rotor gyroscopic torque (sign corrected from (3.26)) on the free joint's (body-frame) angular dofs and
-// the wind force m*D at the subtree COM.
+// mjcb_passive: the closed loop's command of this stage first, then the rotor gyroscopic torque
+// (sign corrected from (3.26)) on the free joint's (body-frame) angular dofs, the aerodynamics
+// and the wind force m*D at the subtree COM.
 void Passive(const mjModel* m, mjData* d) {
   const int h = HeaderActuator(m);
   if (h < 0) return;
+  // MuJoCo 2.2.2 calls mjcb_passive (in mj_fwdVelocity) before mjcb_control at every stage, and
+  // in ideal mode the rotor speed of the terms below is the command's, sqrt(ctrl): so the hook
+  // writes this stage's command here, where the state it reads (qpos, qvel, act) is already the
+  // stage's, and Control skips it. Otherwise they would use the previous stage's command while
+  // the analytic plant uses the current one. Still one law evaluation per stage.
+  if (RunContext* run = ContextOf(m, d); run != nullptr && run->hook != nullptr) {
+    run->hook->Control(m, d);
+    run->command_written = true;
+  }
   const mjtNum* g = m->actuator_gainprm + h * mjNGAIN;
   const bool bldc = m->actuator_biasprm[h * mjNBIAS + kBiasMode] > 0.5;
   const int body = static_cast<int>(g[kGainBody]);
@@ -166,11 +180,17 @@ void Passive(const mjModel* m, mjData* d) {
   mj_applyFT(m, d, force, torque, point, body, d->qfrc_passive);
 }
 
-// mjcb_control: the closed loop, at every integrator stage.
+// mjcb_control: the closed loop, at every integrator stage, unless mjcb_passive already ran it
+// for this stage (it does whenever MuJoCo computes the passive forces: see Passive).
 void Control(const mjModel* m, mjData* d) {
   if (HeaderActuator(m) < 0) return;
   RunContext* ctx = ContextOf(m, d);
-  if (ctx != nullptr && ctx->hook != nullptr) ctx->hook->Control(m, d);
+  if (ctx == nullptr || ctx->hook == nullptr) return;
+  if (ctx->command_written) {
+    ctx->command_written = false;
+    return;
+  }
+  ctx->hook->Control(m, d);
 }
 
 std::mutex g_install_mutex;

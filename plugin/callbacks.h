@@ -26,7 +26,9 @@ void InstallCallbacks();
 // called while any simulation runs.
 void UninstallCallbacks();
 
-// Called from mjcb_control at every integrator stage.
+// Called once at every integrator stage, before the forces that depend on the command: from
+// mjcb_passive (which MuJoCo 2.2.2 calls first), or from mjcb_control when the passive stage
+// did not run.
 class ControlHook {
  public:
   virtual ~ControlHook() = default;
@@ -45,6 +47,9 @@ struct RunContext {
   // V, the bldc motors' voltage limit for the current step instead of the model's V_max: the
   // battery's terminal voltage (controller/vehicle/battery.h). < 0: V_max.
   double supply_voltage = -1.0;
+  // Set by mjcb_passive when it ran the hook for the current stage, cleared by mjcb_control
+  // (which then does not run it again). Internal to plugin/callbacks.cc.
+  bool command_written = false;
 };
 
 // Stores/reads the context pointer in d->userdata (the model needs nuserdata >= 1).

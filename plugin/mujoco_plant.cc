@@ -33,10 +33,12 @@ void MujocoPlant::Reset(const State& x, const Eigen::Vector4d& omega) {
   SetInitialState(*quad_, x, omega, d_);
   if (battery_) {
     battery_->Reset();
-    ctx_.supply_voltage = battery_->step_start().voltage;
+    ctx_.supply_voltage = battery_->VoltageLimit();
   }
   last_valid_ = false;
   latch_.Reset();
+  t_ = 0.0;
+  ideal_omega_ = next_ideal_omega_ = omega;
   warnings0_ = Warnings();
 }
 
@@ -48,9 +50,15 @@ void MujocoPlant::Step(double t, double dt, StageControl* control) {
   d_->time = t;
   control_ = control;
   first_stage_ = true;
+  if (battery_) {
+    ctx_.supply_voltage = battery_->VoltageLimit();  // the last step's supply
+    draw_.Begin(stage_weights());
+  }
   mj_step(quad_->model(), d_);
   control_ = nullptr;
-  if (battery_) battery_->EndStep(dt);
+  ideal_omega_ = next_ideal_omega_;
+  t_ = t + dt;
+  if (battery_) battery_->Step(draw_.Effective(), draw_omega_, dt);
 }
 
 const std::vector<double>& MujocoPlant::stage_weights() const {
@@ -73,24 +81,39 @@ void MujocoPlant::Control(const mjModel*, mjData* d) {
       last_valid_ &&
       std::memcmp(last_qpos_, d->qpos + quad_->qpos_adr(), sizeof last_qpos_) == 0 &&
       std::memcmp(last_qvel_, d->qvel + quad_->qvel_adr(), sizeof last_qvel_) == 0;
-  const Eigen::Vector4d omega = ReadRotorSpeeds(*quad_, d);
+  const bool ideal = quad_->airframe().mode == ActuationMode::kIdeal;
+  const Eigen::Vector4d omega = ideal ? IdealSpeeds(d->time) : ReadRotorSpeeds(*quad_, d);
   const ActuatorCommand cmd =
       control_->AtStage(d->time, same ? last_state_ : ReadState(*quad_, d), omega);
-  if (ctx_.faults != nullptr && quad_->airframe().mode == ActuationMode::kIdeal) {
-    // ideal mode: a stuck rotor holds the square of its first command at or after the fault
-    WriteCommand(*quad_, latch_.Apply(*ctx_.faults, d->time, cmd), d);
+  if (ideal) {
+    // a stuck rotor holds the square of its first command at or after the fault
+    const ActuatorCommand applied =
+        ctx_.faults != nullptr ? latch_.Apply(*ctx_.faults, d->time, cmd) : cmd;
+    if (first_stage_) next_ideal_omega_ = applied.u.cwiseMax(0.0).cwiseSqrt();
+    first_stage_ = false;
+    WriteCommand(*quad_, applied, d);
     return;
   }
-  if (battery_ && first_stage_) {
-    // the supply of this step, from its first stage (a dead rotor's motor draws nothing)
+  if (battery_) {
+    // the step's draw, stage by stage (a dead rotor's motor draws nothing)
     Eigen::Vector4d u = cmd.u;
     for (int i = 0; i < 4; ++i) {
       if (ctx_.faults != nullptr && ctx_.faults->Dead(i, d->time)) u[i] = 0.0;
     }
-    ctx_.supply_voltage = battery_->BeginStep(u, omega);
+    if (first_stage_) draw_omega_ = omega;
+    draw_.Add(u);
   }
   first_stage_ = false;
   WriteCommand(*quad_, cmd, d);
+}
+
+Eigen::Vector4d MujocoPlant::IdealSpeeds(double t) const {
+  return ctx_.faults != nullptr ? ctx_.faults->Speeds(t, ideal_omega_) : ideal_omega_;
+}
+
+Eigen::Vector4d MujocoPlant::rotor_speeds() const {
+  return quad_->airframe().mode == ActuationMode::kIdeal ? IdealSpeeds(t_)
+                                                         : ReadRotorSpeeds(*quad_, d_);
 }
 
 int MujocoPlant::Warnings() const {

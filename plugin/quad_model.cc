@@ -491,19 +491,20 @@ State ReadState(const QuadModel& quad, const mjData* d) {
 }
 
 Eigen::Vector4d ReadRotorSpeeds(const QuadModel& quad, const mjData* d) {
+  // called at every integrator stage: one branch on the mode, the context read inline
   Eigen::Vector4d w;
-  const bool bldc = quad.airframe().mode == ActuationMode::kBldc;
-  for (int i = 0; i < 4; ++i) {
-    if (bldc) {
-      w[i] = d->act[quad.act_adr()[i]];
-    } else {
+  if (quad.airframe().mode == ActuationMode::kBldc) {
+    for (int i = 0; i < 4; ++i) w[i] = d->act[quad.act_adr()[i]];
+  } else {
+    for (int i = 0; i < 4; ++i) {
       const double s = d->ctrl[quad.actuator_ids()[i]];
       w[i] = s > 0.0 ? std::sqrt(s) : 0.0;
     }
   }
   // dead rotors do not turn (the run's faults, through the context; d->time is the stage's)
   if (quad.model()->nuserdata >= 1) {
-    const RunContext* ctx = GetContext(d);
+    const RunContext* ctx = nullptr;
+    std::memcpy(&ctx, d->userdata, sizeof(ctx));  // GetContext
     if (ctx != nullptr && ctx->faults != nullptr && !ctx->faults->empty()) {
       w = ctx->faults->Speeds(d->time, w);
     }

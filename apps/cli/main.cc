@@ -34,6 +34,19 @@ int main(int argc, char** argv) {
   });
   int exit_code = quadsim::kExitOk;
   for (quadsim::AddCommandFn add : kCommands) add(app, &exit_code);
+  // A first word that is no subcommand (`quadsim fly s.yaml`) is named as such; CLI11 would
+  // only say that a subcommand is required or that the words were not expected.
+  bool known = argc < 2 || argv[1][0] == '-';
+  std::string names;
+  for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + c->get_name();
+    known = known || c->get_name() == argv[1];
+  }
+  if (!known) {
+    std::fprintf(stderr, "quadsim: unknown subcommand '%s' (subcommands: %s; quadsim --help)\n",
+                 quadsim::EscapeControl(argv[1]).c_str(), names.c_str());
+    return quadsim::kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <algorithm>
 #include <sstream>
 #include <unordered_map>
 
@@ -115,6 +116,35 @@ void CheckKeys(const YAML::Node& node, const std::string& prefix, const FailFn& 
   KeyChecker(fail).Visit(node, prefix);
 }
 
+// What to do about a YAML syntax error at 0-based `line` of `text`: a tab is named as a tab
+// (YAML indents with spaces only); a map or list that does not end is an indentation problem.
+std::string SyntaxHint(const std::string& text, int line, const std::string& msg) {
+  std::vector<std::string> lines;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) lines.push_back(l);
+  // a tab in the indentation of the error line or the line before it
+  for (int l = std::max(0, line - 1); l <= line && l < static_cast<int>(lines.size()); ++l) {
+    const std::string& t = lines[l];
+    const std::size_t first = t.find_first_not_of(" \t");
+    const std::size_t tab = t.find('\t');
+    if (tab != std::string::npos && (first == std::string::npos || tab < first)) {
+      return " (line " + std::to_string(l + 1) + " is indented with a tab character, column " +
+             std::to_string(tab + 1) + ": YAML indents with spaces only)";
+    }
+  }
+  if (msg.find("end of map not found") != std::string::npos ||
+      msg.find("end of sequence not found") != std::string::npos ||
+      msg.find("illegal map value") != std::string::npos ||
+      msg.find("block sequence entries are not allowed") != std::string::npos) {
+    const bool flow = msg.find("flow") != std::string::npos;
+    if (flow) return " (a '{' or '[' opened before this line is not closed)";
+    return " (check the indentation of line " + std::to_string(line + 1) +
+           " against the lines above it: the keys of one map start in the same column, a "
+           "nested map is indented further, and 'key: value' needs a space after the colon)";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ReadInputFile(const std::string& path, const std::string& what,
@@ -122,9 +152,16 @@ std::string ReadInputFile(const std::string& path, const std::string& what,
   auto fail = [&](const std::string& problem) -> std::string {
     throw InputError(path + ":0: key '(file)': " + problem);
   };
+  // A NUL byte (from Python) would silently cut the path short: another file.
+  if (path.find('\0') != std::string::npos) fail("the path contains a NUL byte");
   // O_NONBLOCK: opening a named pipe must not wait for a writer; fstat then refuses it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) fail("cannot read the " + what);
+  if (fd < 0) {
+    const int err = errno;
+    std::error_code ec;
+    fail("cannot read the " + what + ": " + std::strerror(err) + " (looked for " +
+         fs::absolute(path, ec).lexically_normal().string() + ")");
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
@@ -160,22 +197,26 @@ std::string ReadInputFile(const std::string& path, const std::string& what,
 InputReader::InputReader(std::shared_ptr<const std::string> file,
                          std::shared_ptr<const std::string> dir, YAML::Node node,
                          std::string prefix,
-                         std::shared_ptr<const std::map<std::string, std::string>> overrides)
+                         std::shared_ptr<const std::map<std::string, std::string>> overrides,
+                         std::shared_ptr<const std::string> set_dir,
+                         std::shared_ptr<Levels> levels)
     : file_(std::move(file)),
       dir_(std::move(dir)),
+      set_dir_(std::move(set_dir)),
+      levels_(std::move(levels)),
       node_(std::move(node)),
       prefix_(std::move(prefix)),
       overrides_(std::move(overrides)) {}
 
 InputReader InputReader::Parse(const std::string& text, const std::string& file,
-                               const std::string& dir,
-                               const std::vector<std::string>& overrides) {
+                               const std::string& dir, const std::vector<std::string>& overrides,
+                               const std::string& set_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ": key '(syntax)': " +
-                        e.msg);
+                     e.msg + SyntaxHint(text, e.mark.line, e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(file + ":1: key '(top level)': expected a map of keys");
@@ -212,16 +253,24 @@ InputReader InputReader::Parse(const std::string& text, const std::string& file,
     (*set_map)[key] = o;
   }
   return InputReader(std::make_shared<const std::string>(file),
-                     std::make_shared<const std::string>(dir), root, "", set_map);
+                     std::make_shared<const std::string>(dir), root, "", set_map,
+                     std::make_shared<const std::string>(set_dir), std::make_shared<Levels>());
 }
 
 InputReader InputReader::Load(const std::string& path, const std::vector<std::string>& overrides,
-                              const std::string& what) {
+                              const std::string& what, const std::string& set_dir) {
   const std::string text = ReadInputFile(path, what);
   const std::string dir = fs::path(path).parent_path().empty()
                               ? std::string(".")
                               : fs::path(path).parent_path().string();
-  return Parse(text, path, dir, overrides);
+  return Parse(text, path, dir, overrides, set_dir);
+}
+
+const std::string* InputReader::SetBy(const std::string& key) const {
+  for (const auto& [path, text] : *overrides_) {
+    if (key == path || key.rfind(path + ".", 0) == 0) return &text;
+  }
+  return nullptr;
 }
 
 std::string InputReader::Key(const std::string& k) const {
@@ -230,6 +279,7 @@ std::string InputReader::Key(const std::string& k) const {
 
 YAML::Node InputReader::Get(const std::string& k) {
   known_.insert(k);
+  (*levels_)[prefix_].insert(k);
   // The const lookup: the non-const operator[] of yaml-cpp adds the key when it is missing.
   const YAML::Node& map = node_;
   YAML::Node child = map[k];
@@ -241,6 +291,15 @@ bool InputReader::Has(const std::string& k) { return Get(k).IsDefined(); }
 
 void InputReader::Fail(const std::string& k, const YAML::Node& n, const std::string& what) const {
   ThrowInputError(*file_, *overrides_, Key(k), n, node_, what);
+}
+
+std::string InputReader::Where(const std::string& k, const YAML::Node& n) const {
+  try {
+    Fail(k, n, "");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 std::string InputReader::Describe(const YAML::Node& n) {
@@ -379,9 +438,27 @@ std::string InputReader::ExistingFile(const std::string& k, const std::string& d
   if (!n.IsDefined()) return def;
   const std::string raw = ToScalar(k, n);
   if (raw.empty()) Fail(k, n, "empty path");
-  const std::string p = Resolve(raw);
+  if (raw.find('\0') != std::string::npos) Fail(k, n, "the path contains a NUL byte");
+  // A path typed on the command line (--set) is the user's: relative to where they typed it.
+  const bool typed = SetBy(Key(k)) != nullptr;
+  std::string p = raw;
+  if (!typed) {
+    p = Resolve(raw);
+  } else if (!set_dir_->empty() && !fs::path(raw).is_absolute()) {
+    p = (fs::path(*set_dir_) / raw).lexically_normal().string();
+  }
   std::error_code ec;
-  if (!fs::exists(p, ec)) Fail(k, n, "file not found: " + p);
+  if (!fs::exists(p, ec)) {
+    std::string where;
+    if (!fs::path(raw).is_absolute()) {
+      where = typed ? (set_dir_->empty() ? " (a --set path is relative to the working folder, "
+                                         : " (a --set path here is relative to ")
+                    : " (relative to the folder of " + *file_ + ", ";
+      if (typed && !set_dir_->empty()) where += *set_dir_ + ", ";
+      where += "looked for " + fs::absolute(p, ec).lexically_normal().string() + ")";
+    }
+    Fail(k, n, "file not found: " + p + where);
+  }
   if (!fs::is_regular_file(p, ec)) Fail(k, n, "not a regular file: " + p);
   return p;
 }
@@ -389,12 +466,12 @@ std::string InputReader::ExistingFile(const std::string& k, const std::string& d
 InputReader InputReader::Child(const std::string& k) {
   YAML::Node n = Get(k);
   if (!n.IsMap()) Fail(k, n, "expected a map of keys, got " + Describe(n));
-  return InputReader(file_, dir_, n, Key(k), overrides_);
+  return InputReader(file_, dir_, n, Key(k), overrides_, set_dir_, levels_);
 }
 
 InputReader InputReader::Sub(const YAML::Node& node, const std::string& key) const {
   if (!node.IsMap()) Fail(key, node, "expected a map of keys, got " + Describe(node));
-  return InputReader(file_, dir_, node, Key(key), overrides_);
+  return InputReader(file_, dir_, node, Key(key), overrides_, set_dir_, levels_);
 }
 
 void InputReader::Finish() const {
@@ -403,9 +480,57 @@ void InputReader::Finish() const {
     if (known_.count(k) == 0) {
       std::string list;
       for (const auto& c : known_) list += (list.empty() ? "" : ", ") + c;
-      Fail(k, it->first, "unknown key (known here: " + list + ")");
+      Fail(k, it->first, "unknown key" + Suggestion(k) + " (known here: " + list + ")");
     }
   }
+}
+
+namespace {
+
+// Levenshtein distance of two short names (keys), for "did you mean".
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string InputReader::Suggestion(const std::string& k) const {
+  // A known key of another level of the file: where it belongs.
+  std::vector<std::string> elsewhere;
+  for (const auto& [level, keys] : *levels_) {
+    if (level != prefix_ && keys.count(k) > 0) elsewhere.push_back(level);
+  }
+  if (!elsewhere.empty()) {
+    std::string at;
+    for (const std::string& level : elsewhere) {
+      at += (at.empty() ? "" : " or ") +
+            (level.empty() ? std::string("the top level") : "'" + level + "' (" + level + "." + k + ")");
+    }
+    return ": '" + k + "' is a key of " + at + ", not of " +
+           (prefix_.empty() ? std::string("the top level") : "'" + prefix_ + "'");
+  }
+  // The nearest known key of this level, when close (a typo): at most a third of its letters.
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const std::string& c : known_) {
+    const std::size_t d = EditDistance(k, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  if (!best.empty() && best_d <= std::max<std::size_t>(1, best.size() / 3)) {
+    return ": did you mean '" + best + "'?";
+  }
+  return "";
 }
 
 std::vector<std::string> InputReader::Keys() const {

@@ -42,11 +42,15 @@ class InputReader {
   // Loads `path` and applies `overrides` ("a.b=value", value parsed as YAML). `what` names the
   // kind of file in messages ("scenario file", "study file"). Throws InputError when the file
   // cannot be read or parsed or the top level is not a map.
+  // Relative paths in the file resolve against its folder; paths given by `overrides` (typed on
+  // the command line) against `set_dir`, "" meaning the working folder.
   static InputReader Load(const std::string& path, const std::vector<std::string>& overrides,
-                          const std::string& what);
-  // Reads YAML text; relative paths resolve against `dir`, messages name `file`.
+                          const std::string& what, const std::string& set_dir = "");
+  // Reads YAML text; relative paths resolve against `dir` (those of `overrides` against
+  // `set_dir`, "" = the working folder), messages name `file`.
   static InputReader Parse(const std::string& text, const std::string& file,
-                           const std::string& dir, const std::vector<std::string>& overrides);
+                           const std::string& dir, const std::vector<std::string>& overrides,
+                           const std::string& set_dir = "");
 
   const std::string& file() const { return *file_; }
   const std::string& dir() const { return *dir_; }
@@ -67,7 +71,8 @@ class InputReader {
                      const std::vector<std::string>& choices);
   Eigen::VectorXd Vector(const std::string& k, const Eigen::VectorXd& def);
   Eigen::Vector3d Vec3(const std::string& k, const Eigen::Vector3d& def);
-  // A path relative to the file's folder; must name an existing regular file. `def` when absent.
+  // A path relative to the file's folder (to the overrides' folder when a --set gave it); must
+  // name an existing regular file. `def` when absent.
   std::string ExistingFile(const std::string& k, const std::string& def = "");
   // A nested map (must be present and a map).
   InputReader Child(const std::string& k);
@@ -83,6 +88,9 @@ class InputReader {
                   bool lo_open) const;
 
   [[noreturn]] void Fail(const std::string& k, const YAML::Node& n, const std::string& what) const;
+  // The prefix of Fail's message, "FILE:LINE: key 'prefix.k': " (or the --set that gave it), for
+  // a problem found after reading (the model, a law's first output).
+  std::string Where(const std::string& k, const YAML::Node& n) const;
   // The keys of this map in file order (every key is a plain name: Parse refuses others).
   std::vector<std::string> Keys() const;
   // Refuses every key of the map that no Get/Has asked for.
@@ -93,10 +101,19 @@ class InputReader {
   std::string Resolve(const std::string& p) const;
 
  private:
+  // The keys asked for, per level ("" = top, "video", "faults[0]"), shared by the readers of one
+  // file: an unknown key that is a known key of another level is told where it belongs.
+  using Levels = std::map<std::string, std::set<std::string>>;
   InputReader(std::shared_ptr<const std::string> file, std::shared_ptr<const std::string> dir,
               YAML::Node node, std::string prefix,
-              std::shared_ptr<const std::map<std::string, std::string>> overrides);
-  std::shared_ptr<const std::string> file_, dir_;
+              std::shared_ptr<const std::map<std::string, std::string>> overrides,
+              std::shared_ptr<const std::string> set_dir, std::shared_ptr<Levels> levels);
+  // The --set text that gave key `k` (or a parent of it), null when the file did.
+  const std::string* SetBy(const std::string& k) const;
+  std::shared_ptr<const std::string> file_, dir_, set_dir_;
+  std::shared_ptr<Levels> levels_;
+  // ": did you mean 'x'?" or where a key of another level belongs ("" when nothing is close).
+  std::string Suggestion(const std::string& k) const;
   YAML::Node node_;
   std::string prefix_;
   std::shared_ptr<const std::map<std::string, std::string>> overrides_;  // key -> "key=value"

@@ -297,12 +297,20 @@ void ReadPluginLaw(InputReader& parent, const YAML::Node& n, Scenario* s) {
   s->law = choice.law;
   s->law_params = choice.params;
   s->controller = s->law->name();
+  s->where["controller.plugin"] = choice.where;
+  // A scenario written for a built-in law (the shipped ones set `switching` or `gains`) flown
+  // with a library through --set: the refusal says exactly what to add.
+  std::string unset;
+  for (const char* key : {"gains", "gains_override", "switching"}) {
+    if (parent.Get(key).IsDefined()) unset += std::string(unset.empty() ? "" : " ") + "--set '" + key + "=~'";
+  }
   for (const char* key : {"gains", "gains_override", "switching"}) {
     const YAML::Node g = parent.Get(key);
     if (g.IsDefined()) {
       parent.Fail(key, g, std::string("applies to the built-in laws (bsmc, smc, bsc), not to "
                                       "the loaded law '") + s->controller +
-                              "': use controller.params");
+                              "': use controller.params; to fly the library on this scenario, "
+                              "add " + unset + " (quoted: the shell expands an unquoted ~)");
     }
   }
 }
@@ -315,6 +323,7 @@ LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n) {
   const YAML::Node pn = c.Get("plugin");
   if (!pn.IsDefined()) c.Fail("plugin", n, "required: the path of the law's shared library");
   const std::string path = c.ExistingFile("plugin");
+  out.where = c.Where("plugin", pn);
   std::string error;
   out.law = LawLibrary::Load(fs::absolute(path).lexically_normal().string(), &error);
   if (!out.law) c.Fail("plugin", pn, error);
@@ -573,6 +582,10 @@ Scenario ReadScenario(InputReader r) {
   if (const std::string error = CheckMjcfFiles(s.model); !error.empty()) {
     r.Fail("model", root["model"], error);
   }
+  // The keys a later stage may still refuse (Where): their line, else the file's first key's.
+  for (const char* k : {"model", "mismatch", "controller", "battery", "wind", "air", "sensors"}) {
+    s.where[k] = r.Where(k, root[k].IsDefined() ? root[k] : root);
+  }
   s.mass = r.OptionalNumber("mass", 0.0, 1000.0, /*lo_open=*/true);
   s.controller_mass = r.OptionalNumber("controller_mass", 0.0, 1000.0, true);
   s.mismatch = ReadMismatch(r);
@@ -603,7 +616,17 @@ Scenario ReadScenario(InputReader r) {
       InputReader g = r.Sub(go, "gains_override");
       for (const std::string& k : g.Keys()) {
         YAML::Node v = g.Get(k);
-        if (!v.IsDefined()) continue;
+        if (!v.IsDefined()) {
+          // `k_q:` with no value: an unknown gain is still unknown, a known one needs a number
+          // (at the key's line: an empty value's own mark is where the next token starts)
+          YAML::Node at;
+          for (auto it = go.begin(); it != go.end(); ++it) {
+            if (it->first.Scalar() == k) at = it->first;
+          }
+          Gains probe = s.gains;
+          const std::string error = probe.Apply({{k, "1"}});
+          g.Fail(k, at, error.empty() ? "has no value (expected a number)" : error);
+        }
         const std::string error = s.gains.Apply({{k, g.ToScalar(k, v)}});
         if (!error.empty()) g.Fail(k, v, error);
       }
@@ -723,7 +746,9 @@ Scenario ReadScenario(InputReader r) {
     }
   }
   YAML::Node figs = r.Get("figures");
-  if (figs.IsDefined()) {
+  if (figs.IsDefined() && figs.IsScalar()) {
+    s.figures = r.Bool("figures", true);  // `figures: false`, as in a study file
+  } else if (figs.IsDefined()) {
     InputReader f = r.Sub(figs, "figures");
     s.figures = f.Bool("enabled", true);
     f.Finish();
@@ -738,13 +763,27 @@ Scenario ReadScenario(InputReader r) {
 
 }  // namespace
 
+std::string Where(const Scenario& s, const std::string& key) {
+  const auto it = s.where.find(key);
+  if (it != s.where.end()) return it->second;
+  return s.file + ": key '" + key + "': ";
+}
+
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
-                       const std::string& dir, const std::vector<std::string>& overrides) {
-  return ReadScenario(InputReader::Parse(yaml_text, file, dir, overrides));
+                       const std::string& dir, const std::vector<std::string>& overrides,
+                       const std::string& set_dir) {
+  return ReadScenario(InputReader::Parse(yaml_text, file, dir, overrides, set_dir));
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   return ReadScenario(InputReader::Load(path, overrides, "scenario file"));
+}
+
+Scenario LoadScenarioFileRelative(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  const fs::path dir = fs::path(path).parent_path();
+  return ReadScenario(InputReader::Load(path, overrides, "scenario file",
+                                        dir.empty() ? std::string(".") : dir.string()));
 }
 
 }  // namespace quadsim

@@ -116,7 +116,16 @@ struct Scenario {
 
   // The effective scenario (file plus overrides) as YAML text, echoed into metrics.json.
   std::string resolved_yaml;
+  // Where the keys that a later stage can still refuse (model, mismatch, controller,
+  // controller.plugin, battery, wind, air, sensors) were given, as the reader's message prefix
+  // "FILE:LINE: key 'k': " (or "FILE: --set k=v: key 'k': "): see Where().
+  std::map<std::string, std::string> where;
 };
+
+// The message prefix of a refusal of `key` found after reading (the model does not load, the
+// true airframe is no rigid body, a law's first output is not finite): where the key was given,
+// else the line of the file's first key.
+std::string Where(const Scenario& s, const std::string& key);
 
 // `controller: {plugin: LIB.so, params: {name: number, ...}}` at node n of parent (the map
 // holding `controller`): the library loaded (path relative to the file) and checked, the params
@@ -124,6 +133,7 @@ struct Scenario {
 struct LawChoice {
   std::shared_ptr<const LawLibrary> law;
   std::map<std::string, double> params;
+  std::string where;  // the message prefix at the `plugin` key (InputReader::Where)
 };
 class InputReader;
 LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n);
@@ -138,11 +148,19 @@ std::string DefaultGainsPath();
 std::string ScenarioDir();
 
 // Parses `path` and applies `overrides` ("key=value", key dotted like "video.fps", value a YAML
-// scalar, list or map). Throws ScenarioError on bad input.
+// scalar, list or map). Throws ScenarioError on bad input. Relative paths of the file resolve
+// against its folder, those of `overrides` (typed on the command line) against the working
+// folder.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
-// Same, from YAML text; relative paths resolve against `dir`, messages name `file`.
+// Same, the paths of `overrides` resolving against the scenario's folder like its own: a
+// study's `set:` values, written for the scenario (apps/studies/README.md).
+Scenario LoadScenarioFileRelative(const std::string& path,
+                                  const std::vector<std::string>& overrides);
+// Same, from YAML text; relative paths resolve against `dir` (those of `overrides` against
+// `set_dir`, "" = the working folder), messages name `file`.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file,
-                       const std::string& dir, const std::vector<std::string>& overrides = {});
+                       const std::string& dir, const std::vector<std::string>& overrides = {},
+                       const std::string& set_dir = "");
 
 }  // namespace quadsim
 

@@ -347,6 +347,11 @@ PYBIND11_MODULE(_quadsim, m) {
   m.def(
       "_sweep",
       [](const std::string& path, const std::vector<std::string>& overrides, int threads) {
+        // as the command line's --threads (a non-negative number; 0 = all cores)
+        if (threads < 0) {
+          throw InputError(path + ": key 'threads': must be >= 0 (0 = all cores), got " +
+                           std::to_string(threads));
+        }
         const SweepSpec spec = LoadSweepSpec(path, overrides);
         std::vector<SweepRun> runs;
         {

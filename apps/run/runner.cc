@@ -3,13 +3,16 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,6 +27,7 @@
 #include "controller/sim/columns.h"
 #include "controller/sim/flight.h"
 #include "controller/sim/metrics.h"
+#include "controller/tune/parallel_for.h"
 #include "plugin/mujoco_plant.h"
 #include "plugin/quad_model.h"
 
@@ -67,25 +71,31 @@ bool OtherConstraintsPossible(const mjModel* m) {
   return false;
 }
 
+// A refusal of the model stage (MakeModel): the key and the problem; the message is composed
+// per scenario (Where), so that many scenarios can share one check (ValidateScenarios).
+struct ModelRefused {
+  std::string key, what;
+};
+
 // The per-run model: a clone of the file's model with the scenario's mass, mode and integrator.
 // `headless` (no video): see the end.
 // The model a run flies: the true vehicle (with the scenario's `mismatch`). `nominal` (when
 // given) receives the airframe before the mismatch: what the controller is told.
-std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false,
-                                     Airframe* nominal = nullptr) {
+// Throws ModelRefused.
+std::unique_ptr<QuadModel> BuildModel(const Scenario& s, bool headless, Airframe* nominal) {
   InstallCallbacks();
   std::unique_ptr<QuadModel> quad;
   try {
     quad = CachedPreparedModel(s.model, s.mass, s.actuation)->Clone();
   } catch (const ModelError& e) {
-    throw ScenarioError(s.file + ": key 'model': " + e.what());
+    throw ModelRefused{"model", e.what()};
   }
   if (nominal != nullptr) *nominal = quad->airframe();
   if (!s.mismatch.IsNone()) {
     try {
       quad->SetMismatch(s.mismatch);
     } catch (const ModelError& e) {
-      throw ScenarioError(s.file + ": key 'mismatch': " + e.what());
+      throw ModelRefused{"mismatch", e.what()};
     }
   }
   mjModel* m = quad->mutable_model();
@@ -117,11 +127,21 @@ std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false,
   return quad;
 }
 
+// BuildModel; a refusal throws ScenarioError naming the file, the key's line and the key.
+std::unique_ptr<QuadModel> MakeModel(const Scenario& s, bool headless = false,
+                                     Airframe* nominal = nullptr) {
+  try {
+    return BuildModel(s, headless, nominal);
+  } catch (const ModelRefused& r) {
+    throw ScenarioError(Where(s, r.key) + r.what);
+  }
+}
+
 std::unique_ptr<Disturbance> MakeWind(const Scenario& s) {
   if (s.wind.type == "none") return nullptr;
   std::string error;
   std::unique_ptr<Disturbance> wind = s.wind.Make(&error);
-  if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
+  if (!wind) throw ScenarioError(Where(s, "wind") + error);
   return wind;
 }
 
@@ -131,7 +151,7 @@ std::unique_ptr<AirField> MakeAir(const Scenario& s) {
   if (!s.air_enabled) return nullptr;
   std::string error;
   std::unique_ptr<AirField> air = s.air.Make(&error);
-  if (!air) throw ScenarioError(s.file + ": key 'air': " + error);
+  if (!air) throw ScenarioError(Where(s, "air") + error);
   return air;
 }
 
@@ -218,6 +238,17 @@ AirframeReport MakeAirframeReport(const Scenario& s, const QuadModel& flown,
     os << "no thrust margin for the trajectory: it needs up to " << need << " N (m |a_ref + g| at t = "
        << t_need << " s), the rotors give at most " << t_max << " N";
     rep.warnings.push_back(os.str());
+  }
+  if (s.air_enabled) {
+    // moving air acts only through the model's coefficients: a model without any (a user's
+    // MJCF; every shipped one has them, models/README.md) would fly as if the air were still
+    const AeroParams& ap = flown.aero_params();
+    if (ap.body_drag == Eigen::Vector3d::Zero() && ap.rotor_drag == 0.0 && ap.rotor_radius == 0.0) {
+      rep.warnings.push_back(
+          "key 'air': the model " + s.model +
+          " has no aerodynamic coefficients (quadsim_drag_body, quadsim_drag_rotor, "
+          "quadsim_rotor_radius: models/README.md), so the air does not act on it");
+    }
   }
   if (s.mass) {
     rep.overrides["mass"] = {{"model", BodyMass(*CachedModel(s.model))}, {"flown", BodyMass(flown)}};
@@ -506,7 +537,7 @@ void CheckBattery(const Scenario& s, const Airframe& airframe) {
   try {
     Battery check(*s.battery, airframe);
   } catch (const std::invalid_argument& e) {
-    throw ScenarioError(s.file + ": key 'battery': " + e.what() + " (model " + s.model + ")");
+    throw ScenarioError(Where(s, "battery") + e.what() + " (model " + s.model + ")");
   }
 }
 
@@ -528,17 +559,82 @@ std::unique_ptr<StateSensor> MakeSensor(const Scenario& s) {
   if (s.sensors.Perfect()) return nullptr;
   std::unique_ptr<MeasuredStateSensor> sensor =
       MeasuredStateSensor::Create(s.sensors, s.dt, &error);
-  if (!sensor) throw ScenarioError(s.file + ": key 'sensors': " + error);
+  if (!sensor) throw ScenarioError(Where(s, "sensors") + error);
   return sensor;
 }
 
-void ValidateScenario(const Scenario& s) {
-  Airframe nominal;
-  std::unique_ptr<QuadModel> quad = MakeModel(s, false, &nominal);
-  CheckBattery(s, quad->airframe());  // the true vehicle's motor feeds the pack
-  std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, nominal);
-  std::unique_ptr<Disturbance> wind = MakeWind(s);
-  std::unique_ptr<AirField> air = MakeAir(s);
+void ValidateScenario(const Scenario& s) { ValidateScenarios({&s}, 1); }
+
+namespace {
+
+// What the model stage of a scenario depends on (BuildModel can refuse only by these).
+std::string ModelKey(const Scenario& s) {
+  std::ostringstream os;
+  os.precision(17);
+  const PlantMismatch& m = s.mismatch;
+  os << (s.mass ? *s.mass : -1.0) << ' ' << static_cast<int>(s.actuation) << ' ' << m.mass << ' '
+     << m.inertia.x() << ' ' << m.inertia.y() << ' ' << m.inertia.z() << ' ' << m.k_t << ' '
+     << m.k_d << ' ' << m.motor_a0 << ' ' << m.motor_a1 << ' ' << m.motor_a2 << ' ' << m.motor_d
+     << ' ' << s.model;
+  return os.str();
+}
+
+}  // namespace
+
+std::size_t ValidateScenarios(const std::vector<const Scenario*>& scenarios, int threads,
+                              const std::function<void(int, const ScenarioError&)>& on_error) {
+  // The model stage (a 10 MB MuJoCo copy, ~3 ms) once per distinct model, first-seen order.
+  std::map<std::string, int> group_of;
+  std::vector<int> group(scenarios.size()), first;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const auto [it, fresh] = group_of.emplace(ModelKey(*scenarios[i]), first.size());
+    if (fresh) first.push_back(static_cast<int>(i));
+    group[i] = it->second;
+  }
+  struct ModelCheck {
+    std::optional<ModelRefused> refused;
+    Airframe nominal, flown;  // what the controller is told, the true vehicle
+  };
+  std::vector<ModelCheck> checks(first.size());
+  ParallelFor(static_cast<int>(first.size()), threads, [&](int g) {
+    try {
+      std::unique_ptr<QuadModel> quad = BuildModel(*scenarios[first[g]], false, &checks[g].nominal);
+      checks[g].flown = quad->airframe();
+    } catch (const ModelRefused& r) {
+      checks[g].refused = r;
+    }
+  });
+  // Then every scenario on its own (cheap). Errors are kept by index and the lowest rethrown
+  // (ParallelFor's own rethrow may skip a lower job once one failed): the error reported is the
+  // first in the given order, on any thread count; jobs after a known error are skipped.
+  const int n = static_cast<int>(scenarios.size());
+  std::vector<std::exception_ptr> errors(scenarios.size());
+  std::atomic<int> first_error{n};
+  ParallelFor(n, threads, [&](int i) {
+    if (i > first_error.load()) return;
+    const Scenario& s = *scenarios[i];
+    try {
+      const ModelCheck& c = checks[group[i]];
+      if (c.refused) throw ScenarioError(Where(s, c.refused->key) + c.refused->what);
+      CheckBattery(s, c.flown);  // the true vehicle's motor feeds the pack
+      std::unique_ptr<FlightLoop> loop = MakeFlightLoop(s, c.nominal);
+      std::unique_ptr<Disturbance> wind = MakeWind(s);
+      std::unique_ptr<AirField> air = MakeAir(s);
+    } catch (const ScenarioError& e) {
+      try {
+        if (on_error) on_error(i, e);
+        throw;
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      for (int cur = first_error.load(); i < cur && !first_error.compare_exchange_weak(cur, i);) {
+      }
+    }
+  });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return first.size();
 }
 
 std::string StageSwitchingWarning(const Scenario& s) {
@@ -728,7 +824,7 @@ std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& pl
   config.make_controller = s.make_controller;  // a law built in code (the Python bindings)
   if (!s.law && !s.make_controller &&
       (!ParseControlLaw(s.controller, &law) || law != s.gains.law())) {
-    throw ScenarioError(s.file + ": key 'controller': '" + s.controller +
+    throw ScenarioError(Where(s, "controller") + "'" + s.controller +
                         "' does not match the law of its gains (" + ToString(s.gains.law()) + ")");
   }
   config.gains = s.gains;
@@ -739,7 +835,7 @@ std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& pl
   config.actuation.mode = s.actuation;
   std::string error;
   std::unique_ptr<FlightLoop> loop = FlightLoop::Create(config, &error);
-  if (!loop) throw ScenarioError(s.file + ": key 'controller': " + error);
+  if (!loop) throw ScenarioError(Where(s, "controller") + error);
   if (s.law) {
     // A loaded law is asked once, at the initial state, before anything flies: a library that
     // cannot give a finite command there is refused as bad input; later it ends the flight
@@ -754,7 +850,7 @@ std::unique_ptr<FlightLoop> MakeFlightLoop(const Scenario& s, const Airframe& pl
     loop->CommitStep(0.0, x0, omega0);
     loop->Compute(0.0, x0, omega0, nullptr);
     if (loop->controller().Fault(&error)) {
-      throw ScenarioError(s.file + ": key 'controller.plugin': " + error);
+      throw ScenarioError(Where(s, "controller.plugin") + error);
     }
     loop->Reset();
   }

@@ -99,6 +99,14 @@ struct RunResult {
 // Checks that everything the scenario references loads (model, gains, wind, trajectory,
 // controller) without running it. Throws ScenarioError on bad input.
 void ValidateScenario(const Scenario& scenario);
+// ValidateScenario for many scenarios (a study's grid points) on `threads` threads (<= 0: all
+// cores): the model stage once per distinct model (file, mass, actuation, mismatch), the rest
+// per scenario. Throws the ScenarioError of the first scenario in order that fails (the same
+// on any thread count); `on_error(i, e)`, when given, is called with it first and may throw a
+// message of its own instead (a study names the grid point). Returns the number of model
+// stages built (the distinct models).
+std::size_t ValidateScenarios(const std::vector<const Scenario*>& scenarios, int threads,
+                              const std::function<void(int, const ScenarioError&)>& on_error = {});
 
 // What the run reports about its airframe before the flight (issue 14), in the run summary and
 // metrics.json (`airframe_warnings`, `overrides`, each present only when not empty): warnings

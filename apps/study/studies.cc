@@ -39,7 +39,7 @@ Airframe PlantAirframe(const Scenario& s) {
   try {
     return CachedAirframe(s.model, s.mass, s.actuation);
   } catch (const ModelError& e) {
-    throw ScenarioError(s.file + ": key 'model': " + e.what());
+    throw ScenarioError(Where(s, "model") + e.what());
   }
 }
 
@@ -111,25 +111,25 @@ Flight FlyAnalytic(const Scenario& s, const FlyOptions& o) {
   // The true vehicle: the nominal one with the scenario's mismatch (as the MuJoCo model gets it).
   const Airframe plant_af = s.mismatch.IsNone() ? nominal : s.mismatch.Apply(nominal);
   if (const std::string invalid = plant_af.Validate(); !invalid.empty()) {
-    throw ScenarioError(s.file + ": key 'mismatch': the true airframe is invalid: " + invalid);
+    throw ScenarioError(Where(s, "mismatch") + "the true airframe is invalid: " + invalid);
   }
   std::unique_ptr<Disturbance> wind;
   if (s.wind.type != "none") {
     std::string error;
     wind = s.wind.Make(&error);
-    if (!wind) throw ScenarioError(s.file + ": key 'wind': " + error);
+    if (!wind) throw ScenarioError(Where(s, "wind") + error);
   }
   std::unique_ptr<AirField> air;
   std::unique_ptr<Aerodynamics> aero;
   if (s.air_enabled) {
     std::string error;
     air = s.air.Make(&error);
-    if (!air) throw ScenarioError(s.file + ": key 'air': " + error);
+    if (!air) throw ScenarioError(Where(s, "air") + error);
     AeroParams params;
     try {
       params = CachedModel(s.model)->aero_params();
     } catch (const ModelError& e) {
-      throw ScenarioError(s.file + ": key 'model': " + e.what());
+      throw ScenarioError(Where(s, "model") + e.what());
     }
     aero = std::make_unique<Aerodynamics>(params, air.get());
   }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/io/data_dir.h"
 #include "apps/io/outputs.h"
 #include "apps/run/runner.h"
 #include "controller/sim/metrics.h"
@@ -18,6 +19,20 @@ namespace quadsim {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A shipped file (scenario, gains) is named by its path in the data folder
+// (apps/scenarios/circle.yaml), so a table does not carry the folder of the machine it was made
+// on; any other file as given.
+std::string ShownPath(const std::string& file) {
+  std::error_code ec;
+  const fs::path data = fs::weakly_canonical(DataDir(), ec);
+  if (ec || data.empty()) return file;
+  const fs::path f = fs::weakly_canonical(file, ec);
+  if (ec) return file;
+  const fs::path rel = f.lexically_relative(data);
+  if (rel.empty() || *rel.begin() == "..") return file;
+  return rel.generic_string();
+}
 
 std::string Num17(double v) {
   std::ostringstream os;
@@ -194,7 +209,7 @@ std::string CompareCsv(const std::vector<CompareRun>& runs, StudyPlant plant) {
            : r.scenario.control_rate > 0.0 ? G10(r.scenario.control_rate) + " Hz"
                                            : std::string("every RK4 stage"))
        << ","
-       << CsvField(r.gains_file) << "," << f.status << ","
+       << CsvField(ShownPath(r.gains_file)) << "," << f.status << ","
        << (f.status_time >= 0 ? G10(f.status_time) : "");
     for (int c = 0; c < kNumChannels; ++c) os << "," << G10(f.iae[c]);
     os << "," << G10(f.iae_total());
@@ -217,7 +232,8 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
   std::ostringstream md;
   const Scenario& s0 = runs.front().scenario;
   md << "# BSMC vs SMC vs BSC (thesis §5.5, Table 5-5)\n\n"
-     << "Trajectory `" << s0.trajectory << "` from `" << s0.file << "`, " << G10(s0.duration)
+     << "Trajectory `" << s0.trajectory << "` from `" << ShownPath(s0.file) << "`, "
+     << G10(s0.duration)
      << " s, " << ToString(s0.actuation) << " actuation, " << ToString(spec.plant)
      << " plant, dt " << G10(s0.dt) << " s.\n\n"
      << "| controller | mass [kg] | status | IAE X | IAE Y | IAE Z | IAE φ | IAE θ | IAE ψ | "
@@ -271,7 +287,7 @@ std::string CompareMarkdown(const CompareSpec& spec, const std::vector<CompareRu
         "run (docs/metrics.md). Gains: ";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (i >= 3 && (runs[i].hold || !runs[i].scenario.law)) continue;
-    md << (i ? ", " : "") << runs[i].name << " `" << runs[i].gains_file << "`";
+    md << (i ? ", " : "") << runs[i].name << " `" << ShownPath(runs[i].gains_file) << "`";
     if (runs[i].scenario.law) {
       md << " (loaded law";
       for (const auto& [k, v] : runs[i].scenario.law_params) md << ", " << k << " " << G10(v);

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "apps/io/outputs.h"
@@ -273,37 +275,56 @@ std::string BaseDir(const SweepSpec& spec) {
   return dir.empty() ? std::string(".") : dir.string();
 }
 
+// A grid point's refusal `what` rethrown at the place of the study file that caused it.
 // `value_index`: the point's value per axis, so that an error caused by a key axis's value is
 // reported at that value's line of the study file.
 // `draws`: a Monte-Carlo sample's values (per spec.montecarlo.draws), likewise reported at the
 // draw's line.
+[[noreturn]] void RethrowPoint(const SweepSpec& spec, const std::string& what,
+                               const std::string& label, const std::vector<int>& value_index,
+                               const std::vector<std::string>& draws) {
+  for (std::size_t i = 0; i < draws.size(); ++i) {
+    const DrawSpec& ds = spec.montecarlo.draws[i];
+    const std::string from = spec.base_file + ": --set " + ds.key + "=" + draws[i] + ": ";
+    if (what.rfind(from, 0) == 0) {
+      throw ScenarioError(ds.origin + "grid point '" + label + "' (drawn " + ds.key + "=" +
+                          draws[i] + "): " + what.substr(from.size()));
+    }
+  }
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (!spec.axes[a].key_axis) continue;
+    const AxisValue& v = spec.axes[a].values[value_index[a]];
+    const std::string from = spec.base_file + ": --set " + v.overrides.front() + ": ";
+    if (what.rfind(from, 0) == 0) {
+      throw ScenarioError(v.origin + "grid point '" + label + "': " + what.substr(from.size()));
+    }
+  }
+  throw ScenarioError(spec.file + ": grid point '" + label + "': " + what);
+}
+
+// A grid point's scenario, read (not validated: ValidateScenarios).
+Scenario ParsePoint(const SweepSpec& spec, const std::vector<std::string>& overrides,
+                    const std::string& label, const std::vector<int>& value_index,
+                    const std::vector<std::string>& draws = {}) {
+  try {
+    return ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), overrides,
+                         BaseDir(spec));
+  } catch (const ScenarioError& e) {
+    RethrowPoint(spec, e.what(), label, value_index, draws);
+  }
+}
+
+// A grid point's scenario, read and validated.
 Scenario LoadPoint(const SweepSpec& spec, const std::vector<std::string>& overrides,
                    const std::string& label, const std::vector<int>& value_index,
                    const std::vector<std::string>& draws = {}) {
+  Scenario s = ParsePoint(spec, overrides, label, value_index, draws);
   try {
-    Scenario s = ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), overrides);
     ValidateScenario(s);
-    return s;
   } catch (const ScenarioError& e) {
-    const std::string what = e.what();
-    for (std::size_t i = 0; i < draws.size(); ++i) {
-      const DrawSpec& ds = spec.montecarlo.draws[i];
-      const std::string from = spec.base_file + ": --set " + ds.key + "=" + draws[i] + ": ";
-      if (what.rfind(from, 0) == 0) {
-        throw ScenarioError(ds.origin + "grid point '" + label + "' (drawn " + ds.key + "=" +
-                            draws[i] + "): " + what.substr(from.size()));
-      }
-    }
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-      if (!spec.axes[a].key_axis) continue;
-      const AxisValue& v = spec.axes[a].values[value_index[a]];
-      const std::string from = spec.base_file + ": --set " + v.overrides.front() + ": ";
-      if (what.rfind(from, 0) == 0) {
-        throw ScenarioError(v.origin + "grid point '" + label + "': " + what.substr(from.size()));
-      }
-    }
-    throw ScenarioError(spec.file + ": grid point '" + label + "': " + what);
+    RethrowPoint(spec, e.what(), label, value_index, draws);
   }
+  return s;
 }
 
 // Thesis load claims (§5.4, §6.1): BSMC 18 kg (12 kg with the largest wind), SMC 10, BSC 13.
@@ -353,7 +374,8 @@ SweepSpec ParseSweepSpec(const std::string& text, const std::string& file, const
   Scenario base;
   try {
     spec.base_text = ReadInputFile(spec.base_file, "scenario file");
-    base = ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), spec.base_overrides);
+    base = ParseScenario(spec.base_text, spec.base_file, BaseDir(spec), spec.base_overrides,
+                         BaseDir(spec));
   } catch (const ScenarioError& e) {
     r.Fail("base", r.node()["base"], e.what());
   }
@@ -523,8 +545,9 @@ SweepSpec LoadSweepSpec(const std::string& path, const std::vector<std::string>&
   return ParseSweepSpec(buf.str(), path, probe.dir(), overrides);
 }
 
-std::vector<SweepRun> ExpandGrid(const SweepSpec& spec) {
+std::vector<SweepRun> ExpandGrid(const SweepSpec& spec, int threads) {
   std::vector<SweepRun> runs;
+  std::vector<std::vector<std::string>> point_overrides;  // per run
   std::vector<int> idx(spec.axes.size(), 0);
   for (;;) {
     SweepRun run;
@@ -554,13 +577,11 @@ std::vector<SweepRun> ExpandGrid(const SweepSpec& spec) {
         for (std::size_t i = 0; i < mr.draws.size(); ++i) {
           ov.push_back(spec.montecarlo.draws[i].key + "=" + mr.draws[i]);
         }
-        mr.scenario = LoadPoint(spec, ov, mr.label, idx, mr.draws);
-        mr.mass = StudyPlantAirframe(mr.scenario).mass;
+        point_overrides.push_back(std::move(ov));
         runs.push_back(std::move(mr));
       }
     } else {
-      run.scenario = LoadPoint(spec, overrides, run.label, idx);
-      run.mass = StudyPlantAirframe(run.scenario).mass;
+      point_overrides.push_back(std::move(overrides));
       runs.push_back(std::move(run));
     }
     // next index (last axis fastest)
@@ -568,6 +589,36 @@ std::vector<SweepRun> ExpandGrid(const SweepSpec& spec) {
     while (a >= 0 && ++idx[a] == static_cast<int>(spec.axes[a].values.size())) idx[a--] = 0;
     if (a < 0) break;
   }
+  // Every point read before any flies, in parallel (~0.5 ms each): errors kept by index, the
+  // first in grid order rethrown, on any thread count (points after a known error are skipped).
+  {
+    const int n = static_cast<int>(runs.size());
+    std::vector<std::exception_ptr> errors(runs.size());
+    std::atomic<int> first_error{n};
+    ParallelFor(n, threads, [&](int i) {
+      if (i > first_error.load()) return;
+      try {
+        SweepRun& r = runs[i];
+        r.scenario = ParsePoint(spec, point_overrides[i], r.label, r.value_index, r.draws);
+      } catch (const ScenarioError&) {
+        errors[i] = std::current_exception();
+        for (int cur = first_error.load(); i < cur && !first_error.compare_exchange_weak(cur, i);) {
+        }
+      }
+    });
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+  // Then validated, in parallel, each distinct model once (a MuJoCo model copy per point
+  // otherwise); the error is again the first in grid order.
+  std::vector<const Scenario*> scenarios;
+  scenarios.reserve(runs.size());
+  for (const SweepRun& r : runs) scenarios.push_back(&r.scenario);
+  ValidateScenarios(scenarios, threads, [&](int i, const ScenarioError& e) {
+    RethrowPoint(spec, e.what(), runs[i].label, runs[i].value_index, runs[i].draws);
+  });
+  for (SweepRun& r : runs) r.mass = StudyPlantAirframe(r.scenario).mass;
   return runs;
 }
 
@@ -603,19 +654,50 @@ class ProgressCounter {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 
+// The axis drawn in one figure: figures.overlay, else the first swept axis (-1: none).
+int OverlayAxis(const SweepSpec& spec) {
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (spec.overlay.empty() ? spec.axes[a].values.size() > 1 : spec.axes[a].name == spec.overlay) {
+      return static_cast<int>(a);
+    }
+  }
+  return -1;
+}
+
+// The runs whose trace a figure draws: those of the first figures.max_groups figure groups
+// (WriteSweepOutputs draws no more). Only they keep a trace, so that the memory of a large
+// sweep with figures stays that of the figures (a trace per flight was ~0.3 MB for 20 s: 40,000
+// flights held GBs).
+std::vector<bool> DrawnRuns(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
+  std::vector<bool> drawn(runs.size(), false);
+  if (!spec.figures) return drawn;
+  const int overlay = OverlayAxis(spec);
+  std::set<std::string> groups;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string g = GroupName(spec, runs[i], overlay, "_", "-");
+    if (groups.count(g) == 0) {
+      if (static_cast<int>(groups.size()) >= spec.max_figure_groups) continue;
+      groups.insert(g);
+    }
+    drawn[i] = true;
+  }
+  return drawn;
+}
+
 }  // namespace
 
 std::vector<SweepRun> RunSweep(const SweepSpec& spec, int threads,
                                const SweepProgressFn& progress) {
-  std::vector<SweepRun> runs = ExpandGrid(spec);
+  std::vector<SweepRun> runs = ExpandGrid(spec, threads);
   ProgressCounter counter(static_cast<int>(runs.size()), progress);
-  FlyOptions o = SweepFlyOptions(spec, spec.figures);
+  const std::vector<bool> drawn = DrawnRuns(spec, runs);
+  FlyOptions traced = SweepFlyOptions(spec, true), untraced = SweepFlyOptions(spec, false);
   // a grid that flies a library law anywhere flies every point in a child (FlyOptions)
   for (const SweepRun& r : runs) {
-    if (r.scenario.law) o.isolation = FlyOptions::Isolation::kAll;
+    if (r.scenario.law) traced.isolation = untraced.isolation = FlyOptions::Isolation::kAll;
   }
   ParallelFor(static_cast<int>(runs.size()), threads, [&](int i) {
-    runs[i].flight = Fly(runs[i].scenario, o);
+    runs[i].flight = Fly(runs[i].scenario, drawn[i] ? traced : untraced);
     counter.Add();
   });
   return runs;
@@ -685,7 +767,7 @@ bool Tracks(const EnvelopeSpec& e, const Flight& f) {
 std::vector<EnvelopeRow> RunEnvelope(const SweepSpec& spec, int threads,
                                      const SweepProgressFn& progress) {
   // Combinations of the non-mass axes (the mass axis has the single base value).
-  std::vector<SweepRun> combos = ExpandGrid(spec);
+  std::vector<SweepRun> combos = ExpandGrid(spec, threads);
   std::vector<EnvelopeRow> rows(combos.size());
   const EnvelopeSpec& e = spec.envelope;
   const long long n = std::llround((e.max - e.min) / e.resolution);
@@ -854,13 +936,7 @@ std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSp
   }
 
   // Overlay figures: one set per combination of the non-overlay axes.
-  int overlay = -1;
-  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    if (spec.overlay.empty() ? spec.axes[a].values.size() > 1 : spec.axes[a].name == spec.overlay) {
-      overlay = static_cast<int>(a);
-      break;
-    }
-  }
+  const int overlay = OverlayAxis(spec);
   if (spec.figures && !runs.empty()) {
     std::map<std::string, std::vector<const SweepRun*>> groups;
     std::vector<std::string> order;

@@ -100,8 +100,10 @@ struct SweepRun {
 
 // The grid points in order (the first axis varies slowest), scenarios resolved and validated;
 // with `montecarlo`, every grid point once per sample (run = cell * samples + sample).
-// Throws ScenarioError (naming the sweep file and the axis value or draw) on bad input.
-std::vector<SweepRun> ExpandGrid(const SweepSpec& spec);
+// Throws ScenarioError (naming the sweep file and the axis value or draw) on bad input: the
+// first bad point in grid order. The points are validated on `threads` threads (<= 0: all
+// cores; the result and the error do not depend on it), each distinct model once.
+std::vector<SweepRun> ExpandGrid(const SweepSpec& spec, int threads = 0);
 
 struct SweepProgress {
   int done = 0, total = 0;  // flights

@@ -285,7 +285,7 @@ TuneSpec ParseTuneSpec(const std::string& text, const std::string& file, const s
       }
       e.Finish();
       try {
-        ts.scenario = LoadScenario(path, sets);
+        ts.scenario = LoadScenarioFileRelative(path, sets);
         ValidateScenario(ts.scenario);
       } catch (const ScenarioError& err) {
         e.Fail("file", fn, err.what());

@@ -20,8 +20,9 @@ AeroWrench Aerodynamics::Compute(double t, const Eigen::Vector3d& p_W, const Eig
                                  const Eigen::Vector4d& thrust) const {
   AeroWrench out;
   const Eigen::Vector3d v_rel_B = r_WB.transpose() * (v_W - Air_W(t, p_W));
-  // body drag through the COM
-  Eigen::Vector3d f_B = -p_.body_drag.cwiseProduct(v_rel_B.cwiseAbs()).cwiseProduct(v_rel_B);
+  // body drag through the COM: the quadratic law -|v| C v, C = diag(c) in the body frame (along
+  // the airspeed when c is isotropic; RotorPy's form), not -c_i |v_i| v_i per axis
+  Eigen::Vector3d f_B = -v_rel_B.norm() * p_.body_drag.cwiseProduct(v_rel_B);
   Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();
   for (int i = 0; i < 4; ++i) {
     Eigen::Vector3d f_i = Eigen::Vector3d::Zero();

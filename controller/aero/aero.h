@@ -15,8 +15,8 @@
 namespace quadsim {
 
 struct AeroParams {
-  // body drag F_B = -c .* |v_B| .* v_B per body axis [N/(m/s)^2], v_B the air-relative velocity
-  // of the COM in the body frame
+  // body drag F_B = -|v_B| C v_B, C = diag(body_drag) in the body frame [N/(m/s)^2], v_B the
+  // air-relative velocity of the COM in the body frame
   Eigen::Vector3d body_drag = Eigen::Vector3d::Zero();
   // H-force of rotor i: F_i = -k_h * Omega_i * (in-plane part of the air-relative velocity of
   // the rotor hub), body frame [N/((rad/s)(m/s))], applied at the hub

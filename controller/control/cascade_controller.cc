@@ -11,9 +11,13 @@ constexpr double kMinTilt = 1e-6;    // u_z below this: (4.52) divides by ~0
 constexpr double kMinThrust = 1e-9;  // N, |T| below this: U_x, U_y undefined
 
 double WrapAngle(double a) {
-  // to (-pi, pi]
+  // to (-pi, pi]. fmod(b, 2 pi) is b itself for 0 <= b < 2 pi (fmod is exact), so the usual
+  // case needs no libm call (the law and the metrics wrap at every stage or sample); the
+  // result is bit for bit the general path's.
   const double two_pi = 2.0 * M_PI;
-  a = std::fmod(a + M_PI, two_pi);
+  const double b = a + M_PI;
+  if (b >= 0.0 && b < two_pi) return b - M_PI;
+  a = std::fmod(b, two_pi);
   if (a < 0.0) a += two_pi;
   return a - M_PI;
 }
@@ -32,8 +36,11 @@ bool SameInputs(const State& xa, const Reference& ra, double ua, const State& xb
 }
 
 bool ReferenceFinite(const Reference& r) {
-  return r.p.allFinite() && r.v.allFinite() && r.a.allFinite() && std::isfinite(r.psi) &&
-         std::isfinite(r.psi_dot) && std::isfinite(r.psi_ddot);
+  // v - v is +0 for a finite v and NaN for an infinite or NaN one, so the sum is 0 exactly when
+  // all twelve are finite (one pass, no branch per value: checked at every stage)
+  const double z = (r.p - r.p).sum() + (r.v - r.v).sum() + (r.a - r.a).sum() + (r.psi - r.psi) +
+                   (r.psi_dot - r.psi_dot) + (r.psi_ddot - r.psi_ddot);
+  return z == 0.0;
 }
 
 }  // namespace
@@ -54,23 +61,24 @@ void CascadeController::set_gains(const Gains& gains) {
 
 double CascadeController::ChannelAccel(int ch, double e, double e_dot, double r_ddot,
                                        double* sliding) const {
+  const double* g = gains_.ChannelGains(ch);  // g[6 f] = gains_.Get(f, ch)
   switch (gains_.law()) {
     case ControlLaw::kBsmc: {
-      const double c = gains_.Get(0, ch), k = gains_.Get(1, ch);
-      const double h = gains_.Get(2, ch), mu = gains_.Get(3, ch);
+      const double c = g[0], k = g[6];
+      const double h = g[12], mu = g[18];
       const double delta = (k + c) * e + e_dot;
       *sliding = delta;
       return r_ddot - (k + c) * e_dot - h * delta - mu * gains_.switching[ch].Apply(delta);
     }
     case ControlLaw::kSmc: {
-      const double lambda = gains_.Get(0, ch), k = gains_.Get(1, ch);
+      const double lambda = g[0], k = g[6];
       const double s = e_dot + lambda * e;
       *sliding = s;
       return r_ddot - lambda * e_dot - k * gains_.switching[ch].Apply(s);
     }
     case ControlLaw::kBsc:
     default: {
-      const double c1 = gains_.Get(0, ch), c2 = gains_.Get(1, ch);
+      const double c1 = g[0], c2 = g[6];
       const double e2 = e_dot + c1 * e;
       *sliding = e2;
       return r_ddot - c1 * e_dot - e - c2 * e2;
@@ -117,10 +125,14 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
   ControlOutput out;
   if (!x.AllFinite() || !ReferenceFinite(r) || !omega.allFinite()) return out;  // zeros
 
-  // sin/cos of phi and theta, once per evaluation (libm calls are not merged by the compiler)
+  // sin/cos of phi and theta, once per evaluation (libm calls are not merged by the compiler);
+  // the first stage's are CommitStep's, on the same bits
   const Eigen::Vector3d& eta = x.euler;
-  const double sp = std::sin(eta.x()), cp = std::cos(eta.x());
-  const double st = std::sin(eta.y()), ct = std::cos(eta.y());
+  const bool same_angles = memo_.valid && SameBits(memo_.x.euler, eta);
+  const double sp = same_angles ? memo_.sp : std::sin(eta.x());
+  const double cp = same_angles ? memo_.cp : std::cos(eta.x());
+  const double st = same_angles ? memo_.st : std::sin(eta.y());
+  const double ct = same_angles ? memo_.ct : std::cos(eta.y());
   Translational scratch;
   const Translational& tr = Translation(x, r, cp * ct, &scratch);
   out.sliding = tr.sliding;
@@ -141,7 +153,7 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
 
   const Eigen::Vector3d& w = x.w_B;
   // T_M^-1 (4.19), as EulerRateFromBodyRate(eta)
-  const double tt = std::tan(eta.y());
+  const double tt = same_angles ? memo_.tt : std::tan(eta.y());
   Eigen::Matrix3d tm_inv;
   tm_inv << 1, sp * tt, cp * tt, 0, cp, -sp, 0, sp / ct, cp / ct;
   if (!(std::abs(ct) > kMinTilt)) {
@@ -186,7 +198,12 @@ ControlOutput CascadeController::Compute(double /*t*/, const State& x, const Ref
 void CascadeController::CommitStep(double t, const State& x, const Reference& r,
                                    const Eigen::Vector4d& /*omega*/) {
   if (!x.AllFinite() || !ReferenceFinite(r)) return;
-  const double u_z = std::cos(x.euler.x()) * std::cos(x.euler.y());
+  memo_.sp = std::sin(x.euler.x());
+  memo_.cp = std::cos(x.euler.x());
+  memo_.st = std::sin(x.euler.y());
+  memo_.ct = std::cos(x.euler.y());
+  memo_.tt = std::tan(x.euler.y());
+  const double u_z = memo_.cp * memo_.ct;
   memo_.tr = ComputeTranslational(x, r, u_z);
   memo_.x = x;
   memo_.r = r;

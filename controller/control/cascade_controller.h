@@ -80,6 +80,9 @@ class CascadeController : public Controller {
     Reference r;
     double u_z = 0.0;
     Translational tr;
+    // sin, cos of phi and theta and tan(theta) of x.euler (the same libm calls Compute makes on
+    // the same bits, so the first stage's Compute reuses them exactly)
+    double sp = 0.0, cp = 1.0, st = 0.0, ct = 1.0, tt = 0.0;
   };
   const Translational& Translation(const State& x, const Reference& r, double u_z,
                                    Translational* scratch) const;

@@ -17,7 +17,8 @@
 // several threads on one loop, as long as CommitStep/Reset are not running concurrently).
 // The log of the first stage of step k (t_s = t_k, x_s = x_k) is what a runner records as the
 // sample at t_k. In MuJoCo: before each mj_step read (x_k, omega_k) from mjData, call
-// CommitStep(d->time, x_k, omega_k), then mj_step; mjcb_control calls Compute at each stage.
+// CommitStep(d->time, x_k, omega_k), then mj_step; the plugin's control hook calls Compute at
+// each stage (from mjcb_passive, before the forces that depend on the command).
 #ifndef QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
 #define QUADSIM_CONTROLLER_FLIGHT_LOOP_H_
 

@@ -87,20 +87,6 @@ bool ParseSwitchingType(const std::string& text, SwitchingType* type) {
   return true;
 }
 
-double Switching::Apply(double s) const {
-  switch (type) {
-    case SwitchingType::kSat: {
-      const double v = s / boundary;
-      return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v);
-    }
-    case SwitchingType::kTanh:
-      return std::tanh(s / boundary);
-    case SwitchingType::kSign:
-    default:
-      return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
-  }
-}
-
 bool Switching::OutsideLayer(double s) const {
   if (type == SwitchingType::kSign) return s != 0.0;
   return std::abs(s) >= boundary;

@@ -22,6 +22,7 @@
 #define QUADSIM_CONTROLLER_GAINS_H_
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -43,7 +44,21 @@ bool ParseSwitchingType(const std::string& text, SwitchingType* type);
 struct Switching {
   SwitchingType type = SwitchingType::kSign;
   double boundary = 0.1;  // Phi, > 0 (unused for sign)
-  double Apply(double s) const;
+  // sign: sign(s); sat: s / boundary clipped to [-1, 1]; tanh: tanh(s / boundary). Inline: the
+  // law calls it for every channel at every integrator stage.
+  double Apply(double s) const {
+    switch (type) {
+      case SwitchingType::kSat: {
+        const double v = s / boundary;
+        return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v);
+      }
+      case SwitchingType::kTanh:
+        return std::tanh(s / boundary);
+      case SwitchingType::kSign:
+      default:
+        return s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
+    }
+  }
   // True when |s| >= boundary (sat/tanh) or s != 0 (sign): where sw(s) = sign(s) (sat) exactly.
   bool OutsideLayer(double s) const;
 };
@@ -85,6 +100,9 @@ class Gains {
   // Gain of family index f (order of Families()) for a channel (enum Channel).
   double Get(int family, int channel) const { return values_[family * 6 + Slot(channel)]; }
   void Set(int family, int channel, double v) { values_[family * 6 + Slot(channel)] = v; }
+  // A channel's gains in one lookup: ChannelGains(channel)[6 * family] == Get(family, channel)
+  // (the law reads every channel's gains at every integrator stage).
+  const double* ChannelGains(int channel) const { return values_.data() + Slot(channel); }
 
   // By name: numeric gains (Names()), "boundary_<ch>", "filter_wn", "filter_zeta".
   // Return false for an unknown name (SetByName also for a negative or non-finite value).

@@ -1,6 +1,7 @@
 // The analytic plant (3.40)/(3.42) behind the flight engine's Plant interface: classic RK4 with
 // the command evaluated at each of the four stages. With a battery (bldc only) the supply is
-// solved at the first stage of each step and held as V_max over it (controller/vehicle/battery.h).
+// solved after each step from its effective draw (the stage-weighted command, StageDraw) and is
+// the motors' V_max over the next step (controller/vehicle/battery.h).
 #ifndef QUADSIM_CONTROLLER_SIM_ANALYTIC_FLIGHT_PLANT_H_
 #define QUADSIM_CONTROLLER_SIM_ANALYTIC_FLIGHT_PLANT_H_
 
@@ -60,20 +61,26 @@ class AnalyticFlightPlant : public Plant {
       // its command (controller/vehicle/faults.h), in stage order as MujocoPlant does
       const bool ideal = plant_.airframe().mode == ActuationMode::kIdeal;
       bool first = true;
+      Eigen::Vector4d speeds0 = Eigen::Vector4d::Zero();  // the rotor speeds at the step's start
+      if (battery_) {
+        plant_.set_supply_voltage(battery_->VoltageLimit());
+        draw_.Begin(Rk4StageWeights());
+      }
       plant_.StepRK4(
           t, dt,
           [&](double ts, const PlantState& xs) {
             const Eigen::Vector4d speeds = faults_ ? faults_->Speeds(ts, xs.omega) : xs.omega;
             ActuatorCommand c = control->AtStage(ts, xs.body, speeds);
             if (faults_ && ideal) c = latch_.Apply(*faults_, ts, c);
-            if (battery_ && first) {
-              plant_.set_supply_voltage(battery_->BeginStep(SupplyCommand(ts, c), speeds));
+            if (battery_) {
+              if (first) speeds0 = speeds;
+              draw_.Add(SupplyCommand(ts, c));
             }
             first = false;
             return c;
           },
           &x_);
-      if (battery_) battery_->EndStep(dt);
+      if (battery_) battery_->Step(draw_.Effective(), speeds0, dt);
     }
     t_ = t + dt;
   }
@@ -98,6 +105,7 @@ class AnalyticFlightPlant : public Plant {
   double t_ = 0.0;  // s, time of x_
   StuckLatch latch_;
   std::unique_ptr<Battery> battery_;  // null: the ideal supply
+  StageDraw draw_;                    // the step's effective draw, for the battery
 };
 
 }  // namespace quadsim

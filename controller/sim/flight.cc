@@ -50,9 +50,17 @@ struct StageMean {
     torque += w * log.torque;
     squares += w * log.squares;
     feasible += w * log.omega_des.cwiseAbs2();
-    double any = 0.0;
-    saturated += w * SaturationFlags(log.squares, s_max, &any);
-    saturated_any += w * any;
+    // the weighted SaturationFlags without the multiplications (a hot path: every stage): w * 1
+    // is w and x + w * 0 is x exactly (the sums start at +0, w >= 0), so only a flagged rotor's
+    // sum changes, by w, bit for bit as sum_s w_s f_s
+    bool any = false;
+    for (int i = 0; i < 4; ++i) {
+      if (log.squares[i] > s_max || log.squares[i] < 0.0) {
+        saturated[i] += w;
+        any = true;
+      }
+    }
+    if (any) saturated_any += w;
     valid = valid && log.valid;
   }
   // Rescales when the plant called fewer (or more) stages than its weights declare.

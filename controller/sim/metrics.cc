@@ -7,8 +7,13 @@ namespace quadsim {
 namespace {
 
 double Wrap(double a) {
+  // to (-pi, pi]. fmod(b, 2 pi) is b itself for 0 <= b < 2 pi (fmod is exact), so the usual
+  // case needs no libm call (the law and the metrics wrap at every stage or sample); the
+  // result is bit for bit the general path's.
   const double two_pi = 2.0 * M_PI;
-  a = std::fmod(a + M_PI, two_pi);
+  const double b = a + M_PI;
+  if (b >= 0.0 && b < two_pi) return b - M_PI;
+  a = std::fmod(b, two_pi);
   if (a < 0.0) a += two_pi;
   return a - M_PI;
 }

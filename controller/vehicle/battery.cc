@@ -159,12 +159,10 @@ void Battery::Reset() {
   start_ = SupplyPoint{soc_, config_.cells * CellOcv(soc_), 0.0};
 }
 
-double Battery::BeginStep(const Eigen::Vector4d& u, const Eigen::Vector4d& omega) {
+void Battery::Step(const Eigen::Vector4d& u, const Eigen::Vector4d& omega, double dt) {
   start_ = Solve(soc_, u, omega);
-  return start_.voltage;
+  soc_ = SocAfter(soc_, start_.current, dt);
 }
-
-void Battery::EndStep(double dt) { soc_ = SocAfter(soc_, start_.current, dt); }
 
 bool Battery::Depleted(std::string* reason) const {
   std::ostringstream os;

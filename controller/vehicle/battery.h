@@ -16,8 +16,9 @@
 // motor 0.02163 V s/rad and 2.72 ohm, 2.22 A per motor at hover (1.5 kg). A motor whose
 // electrical power would be negative (braking) returns nothing to the pack (no regeneration).
 //
-// Pure C++: the analytic plant and the MuJoCo plant call the same functions (BeginStep at the
-// first integrator stage of a step, EndStep after it), so both fly the same supply.
+// Pure C++: the analytic plant and the MuJoCo plant call the same functions (VoltageLimit before
+// a step, Step after it with the step's effective draw, StageDraw), so both fly the same supply,
+// and a flight's battery columns can be rebuilt from its logged rows (docs/actuation.md).
 #ifndef QUADSIM_CONTROLLER_VEHICLE_BATTERY_H_
 #define QUADSIM_CONTROLLER_VEHICLE_BATTERY_H_
 
@@ -100,16 +101,20 @@ class Battery {
   }
 
   // --- per flight, in this order each step (both plants)
-  // soc = soc0.
+  // soc = soc0, and the supply before any step: the open-circuit voltage, no current.
   void Reset();
-  // At the first integrator stage of a step, with its command and rotor speeds: solves the
-  // supply (step_start()) and returns the terminal voltage, held as V_max over the step.
-  double BeginStep(const Eigen::Vector4d& u, const Eigen::Vector4d& omega);
-  // After the step of dt [s]: soc -= I dt / (3600 C) with the first stage's current (explicit
-  // Euler at the plant step; docs/actuation.md says why).
-  void EndStep(double dt);
-  // The supply at the first stage of the last step (t = its start). Before any step: soc0 at
-  // the open-circuit voltage, no current.
+  // Before a step: the motors' V_max over it, the terminal voltage of the last step's draw
+  // (step_start().voltage; before any step the open-circuit voltage). A step's draw is known
+  // once its stages ran, so the limit follows it one step later (1 ms; docs/actuation.md).
+  double VoltageLimit() const { return start_.voltage; }
+  // After a step of dt [s], with its effective draw: u [V] the stage-weighted mean of the motor
+  // commands (StageDraw: what the flight's log shows as u; a dead rotor's 0) and omega [rad/s]
+  // the rotor speeds at its start. Solves the supply at the state of charge of the step's start
+  // (step_start()) and moves the charge by -I dt / (3600 C) (explicit Euler at the plant step;
+  // docs/actuation.md says why).
+  void Step(const Eigen::Vector4d& u, const Eigen::Vector4d& omega, double dt);
+  // The supply of the last step: the state of charge at its start, the terminal voltage and
+  // current of its draw. Before any step: soc0 at the open-circuit voltage, no current.
   const SupplyPoint& step_start() const { return start_; }
   // State of charge now (after the last step).
   double soc() const { return soc_; }
@@ -121,6 +126,46 @@ class Battery {
   MotorElectrics motor_;
   double soc_ = 1.0;
   SupplyPoint start_;
+};
+
+// The effective motor command of one step, for the battery: the stage-weighted mean
+// sum_s b_s u_s of the commands of its integrator stages (b: Plant::stage_weights), computed as
+// the flight's log computes its u (controller/sim/flight.cc: the same sums in the same order; the
+// first stage's command when every stage gave the same; rescaled by the weights seen when the
+// plant called fewer stages), so that the logged u of a row is the draw the battery saw.
+class StageDraw {
+ public:
+  void Begin(const std::vector<double>& weights) {
+    weights_ = &weights;
+    stage_ = 0;
+    used_ = 0.0;
+    sum_.setZero();
+    varies_ = false;
+  }
+  void Add(const Eigen::Vector4d& u) {
+    const double w = stage_ < static_cast<int>(weights_->size()) ? (*weights_)[stage_] : 0.0;
+    if (stage_ == 0) {
+      first_ = u;
+    } else if (u != first_) {
+      varies_ = true;
+    }
+    ++stage_;
+    used_ += w;
+    sum_ += w * u;
+  }
+  Eigen::Vector4d Effective() const {
+    if (stage_ == 0) return Eigen::Vector4d::Zero();
+    if (!varies_) return first_;
+    const double c = stage_ == static_cast<int>(weights_->size()) ? 1.0 : 1.0 / used_;
+    return c * sum_;
+  }
+
+ private:
+  const std::vector<double>* weights_ = nullptr;
+  int stage_ = 0;
+  double used_ = 0.0;
+  Eigen::Vector4d sum_ = Eigen::Vector4d::Zero(), first_ = Eigen::Vector4d::Zero();
+  bool varies_ = false;
 };
 
 }  // namespace quadsim

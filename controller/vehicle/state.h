@@ -31,7 +31,10 @@ struct State {
     return s;
   }
   bool AllFinite() const {
-    return p_W.allFinite() && v_W.allFinite() && w_B.allFinite() && euler.allFinite();
+    // v - v is +0 for a finite v and NaN otherwise: the sum is 0 exactly when all twelve are
+    // finite (one pass; the law and the metrics check at every stage)
+    return (p_W - p_W).sum() + (v_W - v_W).sum() + (w_B - w_B).sum() + (euler - euler).sum() ==
+           0.0;
   }
 };
 

@@ -102,6 +102,45 @@ TEST(Airframes, AVehicleThatCannotHoverIsReportedUpFront) {
   EXPECT_EQ(r.metrics["airframe_warnings"][0].get<std::string>(), rep.warnings[0]);
 }
 
+// Issue 20 item 5. GIVEN a user's model without aerodynamic coefficients (quadrotor.xml with the
+// three numerics removed) and a scenario with moving air WHEN checked and flown THEN a warning
+// says the air does not act on it: in CheckAirframe, in metrics.json airframe_warnings and on
+// the CLI's stderr when it is not a terminal; the shipped models all have coefficients, so the
+// shipped air scenario and every shipped model in air get no such warning.
+TEST(Airframes, AirOnAModelWithoutAeroCoefficientsIsReported) {
+  testing_util::TempDir tmp("quadsim_test_airframes");
+  std::string xml = ReadFile(SourcePath("models/quadrotor.xml"));
+  for (const char* name : {"quadsim_drag_body", "quadsim_drag_rotor", "quadsim_rotor_radius"}) {
+    const size_t at = xml.find(std::string("<numeric name=\"") + name);
+    ASSERT_NE(at, std::string::npos) << name;
+    xml.erase(at, xml.find("/>", at) + 2 - at);
+  }
+  tmp.Write("scene.xml", ReadFile(SourcePath("models/scene.xml")));
+  const std::string model = tmp.Write("no_aero.xml", xml);
+  const std::string crosswind = SourcePath("apps/scenarios/dryden_crosswind.yaml");
+  const AirframeReport rep = CheckAirframe(LoadScenario(crosswind, {"model=" + model}));
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  EXPECT_NE(rep.warnings[0].find("has no aerodynamic coefficients"), std::string::npos)
+      << rep.warnings[0];
+  const RunResult r = Fly(crosswind, {"model=" + model, "duration=0.1"});
+  ASSERT_NE(r.status, FlightStatus::kError) << r.error;
+  ASSERT_TRUE(r.metrics.contains("airframe_warnings"));
+  EXPECT_EQ(r.metrics["airframe_warnings"][0].get<std::string>(), rep.warnings[0]);
+  const testing_util::Result cli = testing_util::Quadsim(
+      "run " + testing_util::Q(crosswind) + " --no-video --out " + testing_util::Q(tmp.Path("out")) +
+      " --set model=" + testing_util::Q(model) + " --set duration=0.1");
+  EXPECT_EQ(cli.exit_code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("has no aerodynamic coefficients"), std::string::npos) << cli.output;
+  // the shipped models carry coefficients: no warning
+  EXPECT_TRUE(CheckAirframe(LoadScenario(crosswind)).warnings.empty());
+  for (const char* shipped : {"quadrotor_x.xml", "quadrotor_payload.xml", "crazyflie.xml", "heavy_lift.xml"}) {
+    const Scenario s = LoadScenario(crosswind, {"model=" + SourcePath(std::string("models/") + shipped)});
+    for (const std::string& w : CheckAirframe(s).warnings) {
+      EXPECT_EQ(w.find("aerodynamic coefficients"), std::string::npos) << shipped << ": " << w;
+    }
+  }
+}
+
 // GIVEN the thesis vehicle on a figure eight at omega = 3 rad/s with 4 m amplitudes (y = 4
 // sin(2 omega t): |a_y| up to 4 x 6^2 = 144 m/s^2, so 1.5 kg x |a + g| >= 216 N against the
 // rotors' 188.5 N) THEN "no thrust margin" is reported; the thesis eight (2 m/s^2) has margin.

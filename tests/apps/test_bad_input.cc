@@ -175,6 +175,33 @@ std::vector<Case> Cases() {
        "aliases"},
       {"gains_alias_bomb", "run", "gains: g.yaml\n", {"g.yaml=" + AliasBomb()}, "", "g.yaml",
        ":7:", "g", "aliases"},
+      // ---- issue 21 item 6: refusals found after reading still name the key's line
+      {"mismatch_not_rigid", "run", "duration: 1\n\nmismatch: {inertia: [5, 1, 1]}\n", {}, "", "",
+       ":3:", "mismatch", "rigid"},
+      {"mismatch_not_rigid_sweep", "sweep", Sweep("grid: {\"mismatch.inertia\": [[5, 1, 1]]}\n"),
+       {kScn}, "", "", ":4:", "grid.mismatch.inertia[0]", "key 'mismatch'"},
+      {"model_refused_by_the_loader", "run", "duration: 1\nmodel: m.xml\n",
+       {"m.xml=<mujoco model=\"m\"><worldbody/></mujoco>\n"}, "", "", ":2:", "model", ""},
+      // ---- issue 21 item 6: messages that say what to do
+      {"unknown_key_did_you_mean", "run", "durration: 1\n", {}, "", "", ":1:", "durration",
+       "did you mean 'duration'?"},
+      {"unknown_key_of_the_top_level", "run", "duration: 1\nvideo: {enabled: false, dt: 3}\n", {},
+       "", "", ":2:", "video.dt", "'dt' is a key of the top level, not of 'video'"},
+      {"unknown_key_of_a_nested_map", "run", "duration: 1\nfps: 10\nvideo: {enabled: false}\n",
+       {}, "", "", ":2:", "fps", "'fps' is a key of 'video' (video.fps)"},
+      {"gains_override_empty_unknown", "run", "gains_override: {k_q: }\n", {}, "", "", ":1:",
+       "gains_override.k_q", "k_q"},
+      {"gains_override_empty_known", "run", "gains_override:\n  c_x:\n", {}, "", "", ":2:",
+       "gains_override.c_x", "has no value"},
+      {"syntax_tab", "run", "duration: 1\nvideo:\n\tfps: 10\n", {}, "", "", ":", "(syntax)",
+       "tab character"},
+      {"syntax_indentation", "run", "video:\n  fps: 10\n width: 640\n", {}, "", "", ":", "(syntax)",
+       "indentation of line"},
+      {"missing_model_says_where", "run", "model: missing.xml\n", {}, "", "", ":1:", "model",
+       "looked for /"},
+      {"set_model_relative_to_the_working_folder", "run", kScenario, {},
+       "--set model=nosuch/m.xml", "", ": --set model=nosuch/m.xml", "model",
+       "relative to the working folder"},
       // ---- terminal control bytes from the input are escaped, never echoed raw
       {"escape_in_key", "run", "dura\x1b[31mtion: 1\n", {}, "", "", ":1:", "dura\\x1b[31mtion", ""},
       {"escape_in_value", "run", "controller: \"\x1b]0;owned\x07\"\n", {}, "", "", ":1:",
@@ -399,6 +426,37 @@ namespace quadsim {
 namespace {
 
 // ---- documented-valid inputs that must run (issue 9, "Found")
+
+// Issue 21 item 8: `figures: false` in a scenario, as in a study file (it was refused: "expected
+// a map of keys"); the map form still works.
+TEST(ValidInput, FiguresFalseInAScenario) {
+  EXPECT_FALSE(ParseScenario("figures: false\n", "s.yaml", ".").figures);
+  EXPECT_TRUE(ParseScenario("figures: true\n", "s.yaml", ".").figures);
+  EXPECT_FALSE(ParseScenario("figures: {enabled: false}\n", "s.yaml", ".").figures);
+}
+
+// Issue 21 item 8: paths typed on the command line are relative to the working folder (the
+// airframe guide's `quadsim run apps/scenarios/setpoint.yaml --set model=my_quad.xml` looked for
+// apps/scenarios/my_quad.xml); paths in the file stay relative to the file.
+TEST(ValidInput, SetPathsResolveAgainstTheWorkingFolder) {
+  TempDir tmp;
+  tmp.Write("sub/s.yaml", std::string(kScenario) + "gains: g.yaml\n");
+  tmp.Write("sub/g.yaml", "controller: bsmc\n");
+  tmp.Write("g.yaml", "controller: bsmc\nc_x: 2\n");
+  const Result r = Quadsim("run sub/s.yaml --quiet --no-video --out out --set model=" +
+                               Q(kSource + "/models/quadrotor.xml") + " --set gains=g.yaml",
+                           tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(tmp.Path("out/metrics.json"));
+  std::stringstream m;
+  m << in.rdbuf();
+  EXPECT_NE(m.str().find("\"gains_file\": \"g.yaml\""), std::string::npos) << m.str();
+  // relative model path typed from the source folder: models/quadrotor.xml of the working folder
+  const Result rel = Quadsim("run " + Q(tmp.Path("sub/s.yaml")) + " --quiet --no-video --out " +
+                                 Q(tmp.Path("out2")) + " --set model=models/quadrotor.xml",
+                             kSource);
+  EXPECT_EQ(rel.exit_code, 0) << rel.output;
+}
 
 // The shipped studies name files relative to the study file; the paths are resolved once (they
 // were resolved again against the base scenario's folder: "apps/scenarios/apps/studies/...").

@@ -7,7 +7,11 @@
 // solve's round-off (1e-9 V); the status time is the first row whose voltage is below the
 // cutoff (exact: the same numbers).
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +20,7 @@
 #include "apps/io/scenario.h"
 #include "apps/run/runner.h"
 #include "controller/sim/columns.h"
+#include "plugin/quad_model.h"
 #include "tests/apps/test_util.h"
 
 namespace quadsim {
@@ -134,7 +139,9 @@ INSTANTIATE_TEST_SUITE_P(
 // row whose voltage is below 6 x 3.3 V.
 TEST(BatteryScenario, ASmallPackEndsTheFlightBatteryDepleted) {
   Scenario s = LoadScenario(QUADSIM_SOURCE_DIR "/apps/scenarios/circle.yaml",
-                            {"actuation=bldc", "gains=../studies/results/bsmc_bldc.gains.yaml",
+                            // a --set path is relative to the working folder: absolute here
+                            {"actuation=bldc",
+                             "gains=" QUADSIM_SOURCE_DIR "/apps/studies/results/bsmc_bldc.gains.yaml",
                              "battery={cells: 6, capacity: 0.02, r_internal: 0.08, soc0: 0.6}",
                              "duration=60", "video.enabled=false"});
   RunOptions o;
@@ -167,6 +174,70 @@ TEST(BatteryScenario, ASmallPackEndsTheFlightBatteryDepleted) {
   EXPECT_GT(r.status_time, 5.0);         // it flew, and the pack drained while it did
   EXPECT_LT(soc.back(), 0.1);
   EXPECT_NE(r.flight.status_reason.find("terminal voltage"), std::string::npos);
+}
+
+// Issue 20 item 4. GIVEN the shipped battery_circle.yaml (the law at every RK4 stage with `sign`
+// switching, so the stage commands differ within a step) WHEN `quadsim run` writes its
+// timeseries.csv THEN the battery can be rebuilt from that file alone: with the scenario's pack
+// and the model's motor, every row's battery_v and battery_i are Battery::Solve(soc, u1..u4,
+// w1..w4) of the same row, and the next row's soc is soc - battery_i dt / (3600 C). The CSV
+// holds shortest round-trip doubles, so this is exact up to the solve's round-off: 1e-9 V and
+// 1e-9 A, 1e-15 of SoC. (The last row is left out: no step follows it.) Solving the supply from
+// the first stage's command instead, as before, put the rebuilt voltage up to 0.15 V off.
+TEST(BatteryScenario, TheBatteryIsRebuiltFromItsOwnLog) {
+  TempDir tmp;
+  const std::string scenario = QUADSIM_SOURCE_DIR "/apps/scenarios/battery_circle.yaml";
+  const std::string out = tmp.Path("out");
+  const testing_util::Result r = testing_util::Quadsim(
+      "run " + testing_util::Q(scenario) + " --no-video --quiet --out " + testing_util::Q(out) +
+      " --set figures.enabled=false");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream csv(out + "/timeseries.csv");
+  ASSERT_TRUE(csv) << r.output;
+  std::string line;
+  std::getline(csv, line);
+  std::map<std::string, std::size_t> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    for (std::size_t i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+  }
+  for (const char* c : {"t", "u1", "u4", "w1", "w4", "soc", "battery_v", "battery_i"}) {
+    ASSERT_TRUE(col.count(c)) << c;
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  ASSERT_GT(rows.size(), 1000u);
+  const Scenario s = LoadScenario(scenario);
+  auto quad = QuadModel::Load(s.model);
+  quad->SetMode(ActuationMode::kBldc);
+  const Battery b(*s.battery, quad->airframe());
+  double worst_v = 0.0, worst_i = 0.0, worst_soc = 0.0;
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    const std::vector<double>& x = rows[k];
+    Eigen::Vector4d u, w;
+    for (int j = 0; j < 4; ++j) {
+      u[j] = x[col["u" + std::to_string(j + 1)]];
+      w[j] = x[col["w" + std::to_string(j + 1)]];
+    }
+    const SupplyPoint p = b.Solve(x[col["soc"]], u, w);
+    worst_v = std::max(worst_v, std::abs(p.voltage - x[col["battery_v"]]));
+    worst_i = std::max(worst_i, std::abs(p.current - x[col["battery_i"]]));
+    const double next = b.SocAfter(x[col["soc"]], x[col["battery_i"]], s.dt);
+    worst_soc = std::max(worst_soc, std::abs(next - rows[k + 1][col["soc"]]));
+  }
+  std::printf("[measured] battery_circle rebuilt from timeseries.csv (%zu rows): |dV| <= %.3g V, "
+              "|dI| <= %.3g A, |dSoC| <= %.3g\n",
+              rows.size(), worst_v, worst_i, worst_soc);
+  EXPECT_LT(worst_v, 1e-9);
+  EXPECT_LT(worst_i, 1e-9);
+  EXPECT_LT(worst_soc, 1e-15);
 }
 
 // GIVEN a battery on an ideal-actuation scenario WHEN `quadsim run` THEN exit 2, the message

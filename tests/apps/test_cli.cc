@@ -214,7 +214,18 @@ TEST(Cli, MissingScenarioFileExitsTwo) {
                            Q(tmp.Path("out")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.Path("none.yaml")), std::string::npos) << r.output;
+  // why (errno) and where it looked (issue 21 item 6)
+  EXPECT_NE(r.output.find("No such file or directory (looked for " + tmp.Path("none.yaml") + ")"),
+            std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp.Path("out")));
+}
+
+// `quadsim fly s.yaml` named no word of what was wrong (issue 21 item 6).
+TEST(Cli, UnknownSubcommandIsNamed) {
+  const Result r = Quadsim("fly s.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown subcommand 'fly'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run, sweep, compare, tune"), std::string::npos) << r.output;
 }
 
 // An airframe far beyond its thrust limit (Ω_max gives 19.2 kg, docs/reproduction.md) cannot fly: the run

@@ -11,6 +11,7 @@
 
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
+#include "apps/study/studies.h"
 #include "controller/control/flight_loop.h"
 #include "controller/sim/analytic_flight_plant.h"
 #include "controller/sim/flight.h"
@@ -81,6 +82,39 @@ void ExpectPlantsAgree(const std::string& name) {
 
 TEST(ClosedLoop, MujocoAndAnalyticPlantsAgreeOnTheSetPoint) { ExpectPlantsAgree("setpoint"); }
 TEST(ClosedLoop, MujocoAndAnalyticPlantsAgreeOnTheCircle) { ExpectPlantsAgree("circle"); }
+
+// Issue 20 item 1: in moving air the rotor terms (gyroscopic torque, H-force, ground effect)
+// depend on the rotor speed, in ideal mode the command's. GIVEN the Dryden crosswind circle
+// (air on, taking off in ground effect, `sign` attitude switching), 5 s, WHEN flown on MuJoCo and
+// on the analytic plant in ideal and in bldc mode THEN MuJoCo matches the analytic plant in ideal
+// mode about as closely as in bldc, where the rotor speed is a state both integrate alike: IAE
+// within 2e-5 m s per channel (IAE 0.2-2 m s). Measured: ideal 5.2e-6 / 7.6e-6 / 1e-9 (x, y, z),
+// bldc 1.2e-7 / 7.7e-7 / 3e-9; the same circle without air gives ideal 7.5e-6 in y and bldc 1.4e-6
+// (how `sign` chatters amplifies MuJoCo's second-order rotation error: at dt = 5e-4 or with `sat`
+// every gap is below 7e-7). Before the fix the passive terms used the previous stage's command and
+// MuJoCo's law read another Omega_r than the analytic plant's: 4.3e-4 / 3.5e-4 / 3.8e-5.
+TEST(ClosedLoop, IdealModeInMovingAirMatchesTheAnalyticPlantAsBldcDoes) {
+  for (const bool bldc : {false, true}) {
+    std::vector<std::string> sets = {"duration=5"};
+    if (bldc) {
+      sets.push_back("actuation=bldc");
+      sets.push_back("gains=" + SourcePath("apps/studies/results/bsmc_bldc.gains.yaml"));
+    }
+    const Scenario s = Load("dryden_crosswind", sets);
+    FlyOptions mo, ao;
+    mo.final_error = ao.final_error = false;
+    ao.plant = StudyPlant::kAnalytic;
+    const Flight m = Fly(s, mo), a = Fly(s, ao);
+    ASSERT_EQ(m.status, FlightStatus::kOk) << m.error;
+    ASSERT_EQ(a.status, FlightStatus::kOk) << a.error;
+    for (int c = 0; c < 3; ++c) {
+      std::printf("[ moving air ] %s IAE %s: MuJoCo %.9f analytic %.9f (gap %.3g m s)\n",
+                  bldc ? "bldc" : "ideal", ChannelName(c), m.iae[c], a.iae[c],
+                  std::abs(m.iae[c] - a.iae[c]));
+      EXPECT_NEAR(m.iae[c], a.iae[c], 2e-5) << (bldc ? "bldc " : "ideal ") << ChannelName(c);
+    }
+  }
+}
 
 void ExpectBaselineFliesTheCircle(const std::string& law) {
   SCOPED_TRACE(law);

@@ -36,10 +36,11 @@ TEST(FaultsRun, ShippedScenarioCarriesOneLossOnRotorOne) {
 // GIVEN the set point with rotor 1 at eta = 0.7 from 5 s (rotor_fault.yaml) and without it
 // (setpoint.yaml, otherwise the same file) WHEN both are flown on MuJoCo THEN every row before
 // 5 s is bit-identical (no stage before the fault time sees it), the flights part after it, the
-// faulted one diverges (measured 5.346 s), metrics.json echoes the fault, and the setpoint's
+// faulted one diverges (measured 5.329 s), metrics.json echoes the fault, and the setpoint's
 // metrics.json has no `faults`. The analytic plant (the studies' Fly) diverges with it: measured
 // 5.350 s; the two closed loops agree to ~1e-11 m open loop but the runaway amplifies every
-// difference, so 0.05 s (ten times the measured gap) bounds it.
+// difference (and MuJoCo's second-order rotation error grows with the tumbling rates), so 0.05 s
+// (2.4 times the measured gap) bounds it.
 TEST(FaultsRun, LossReachesBothPlantsAndTheMetrics) {
   const Scenario faulted = Load("rotor_fault", {"duration=6"});
   const Scenario nominal = Load("setpoint", {"duration=6"});
@@ -81,7 +82,7 @@ TEST(FaultsRun, LossReachesBothPlantsAndTheMetrics) {
   EXPECT_EQ(Fly(nominal, fo).status, FlightStatus::kOk);
 }
 
-// GIVEN a second fault (rotor 3 dead at 5.9 s) after the time the flight diverges (5.346 s)
+// GIVEN a second fault (rotor 3 dead at 5.9 s) after the time the flight diverges (5.329 s)
 // THEN metrics.json echoes it with applied: false, the first with applied: true.
 TEST(FaultsRun, UnreachedFaultIsEchoedNotApplied) {
   const Scenario s =

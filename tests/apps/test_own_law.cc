@@ -172,14 +172,17 @@ std::vector<BadCase> BadCases() {
       {"plugin_missing", "{params: {gain: 1}}", "", "controller.plugin", "required", ":2:"},
       {"gains_with_plugin", lib(Bad("nan_later")), "gains_override: {c_x: 1}\n",
        "gains_override", "controller.params", ":4:"},
-      {"create_refuses", lib(Bad("create")), "", "controller", "quadsim_law_create", ""},
-      // an exception is caught where it leaves the library, never an internal error (exit 1)
+      // issue 21 item 8: the refusal says exactly what to type (quoted: bash expands ~)
+      {"switching_with_plugin", lib(Bad("nan_later")), "switching: {x: sat}\ngains: ~\n",
+       "switching", "add --set 'switching=~'", ":4:"},
+      // found after reading, at the first call: still the line of the key (issue 21 item 6)
+      {"create_refuses", lib(Bad("create")), "", "controller", "quadsim_law_create", ":2:"},
       {"create_throws", lib(Bad("throw_create")), "", "controller",
        "libbad_law_throw_create.so': quadsim_law_create threw a C++ exception: gain table has 3 "
        "rows, expected 4",
        ""},
       {"nan_at_start", lib(Bad("nan_start")), "", "controller.plugin",
-       "quadsim_law_compute returned a non-finite wrench", ""},
+       "quadsim_law_compute returned a non-finite wrench", ":2:"},
   };
 }
 

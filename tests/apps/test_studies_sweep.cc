@@ -13,6 +13,7 @@
 
 #include "apps/io/outputs.h"
 #include "apps/io/scenario.h"
+#include "apps/run/runner.h"
 #include "apps/study/studies.h"
 #include "apps/study/study_sweep.h"
 
@@ -311,6 +312,72 @@ TEST_F(SweepTest, OverlaysDrawEachDistinctReference) {
   const std::string path3d = (dir_ / "path3d.png").string();
   WritePath3dFigure(path3d, "set point, trajectory.z", curves);
   EXPECT_GT(fs::file_size(path3d), 1000u);
+}
+
+// Issue 21 item 2: every grid point was validated on one thread with its own MuJoCo model copy
+// (~3 ms each: minutes before the first of 100,000 flights). GIVEN 3 masses x 40 seeds THEN the
+// model stage is built 3 times (once per distinct model), and a point the model stage refuses is
+// reported as the first bad point in grid order, with the same message on 1 and 3 threads.
+TEST_F(SweepTest, ValidatesEachDistinctModelOnceAndNamesTheFirstBadPoint) {
+  std::string seeds;
+  for (int i = 0; i < 40; ++i) seeds += (i ? ", " : "") + std::to_string(i);
+  const SweepSpec spec = Parse("base: " + ScenarioDir() + "/setpoint.yaml\nplant: analytic\n"
+                               "grid:\n  mass: [1, 2, 3]\n  seed: [" + seeds + "]\n");
+  const std::vector<SweepRun> runs = ExpandGrid(spec, 2);
+  ASSERT_EQ(runs.size(), 120u);
+  std::vector<const Scenario*> points;
+  for (const SweepRun& r : runs) points.push_back(&r.scenario);
+  EXPECT_EQ(ValidateScenarios(points, 2), 3u);
+  EXPECT_EQ(ValidateScenarios(points, 1), 3u);
+
+  // The thesis vehicle's inertia x [5, 1, 1] breaks I_yy + I_zz >= I_xx: no rigid body, refused
+  // by the model stage (not the reader) at every point of the second value, the first at run 1.
+  const std::string text = "base: " + ScenarioDir() + "/setpoint.yaml\nplant: analytic\n"
+                           "grid:\n  seed: [0, 1, 2, 3, 4, 5]\n"
+                           "  \"mismatch.inertia\": [[1, 1, 1], [5, 1, 1]]\n";
+  auto error_of = [&](int threads) -> std::string {
+    try {
+      ExpandGrid(Parse(text), threads);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  const std::string one = error_of(1);
+  EXPECT_EQ(one.rfind((dir_ / "sweep.yaml").string() +
+                          ":5: key 'grid.mismatch.inertia[1]': grid point 'seed=0 "
+                          "mismatch.inertia=[5, 1, 1]': key 'mismatch': ", 0),
+            0u) << one;
+  for (int threads : {2, 3}) EXPECT_EQ(error_of(threads), one);
+}
+
+// Issue 21 item 2: with figures every flight kept its trace (0.3 MB for 20 s), though the
+// figures draw only max_groups groups: 40,000 flights held GBs. GIVEN 2 masses x 10 seeds,
+// overlay mass, max_groups 2 THEN only the 4 flights of the 2 drawn groups keep a trace; and
+// the study flies alike from a folder whose name holds a dot (x.y/ and xy/, same runs.csv).
+TEST_F(SweepTest, KeepsTracesOnlyForTheFlightsAFigureDraws) {
+  const std::string grid =
+      "plant: analytic\nset: {duration: 0.2}\n"
+      "grid:\n  mass: [1, 2]\n  seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n"
+      "figures: {overlay: mass, max_groups: 2}\n";
+  std::string csv[2];
+  int k = 0;
+  for (const char* folder : {"x.y", "xy"}) {
+    const fs::path d = dir_ / folder;
+    fs::create_directories(d);
+    std::ofstream(d / "scn.yaml") << "duration: 1\nvideo: {enabled: false}\n";
+    const SweepSpec spec =
+        ParseSweepSpec("base: scn.yaml\n" + grid, (d / "sweep.yaml").string(), d.string(), {});
+    const std::vector<SweepRun> runs = RunSweep(spec, 2);
+    ASSERT_EQ(runs.size(), 20u);
+    int traced = 0;
+    for (const SweepRun& r : runs) traced += r.flight.trace.rows() > 0 ? 1 : 0;
+    EXPECT_EQ(traced, 4) << folder;
+    // the drawn ones: seeds 0 and 1 of each mass (runs 0, 1, 10, 11)
+    for (int i : {0, 1, 10, 11}) EXPECT_GT(runs[i].flight.trace.rows(), 1u) << folder << " " << i;
+    csv[k++] = SweepCsv(spec, runs);
+  }
+  EXPECT_EQ(csv[0], csv[1]);
 }
 
 }  // namespace

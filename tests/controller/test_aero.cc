@@ -57,6 +57,45 @@ TEST(AeroTest, FreeFallReachesTerminalVelocity) {
   EXPECT_NEAR(x.body.v_W.x(), 0.0, 1e-15);
 }
 
+// Issue 20 item 5: the body drag is the quadratic law F_B = -|v| C v with C = diag(c) in the body
+// frame (RotorPy's form). GIVEN a tilted vehicle (roll 0.3, pitch -0.2, yaw 0.7 rad) at rest,
+// rotors stopped, in a steady wind V_W = (3, -4, 2) m/s (oblique in the body frame) and the
+// anisotropic c = (0.03, 0.04, 0.05) WHEN the derivative is evaluated with and without the
+// aerodynamics THEN the difference in acceleration is R (-|v| C R^T v_W) / m with v_W = -V_W,
+// by hand, to 1e-12 m/s^2 (round-off); the per-axis law -c_i |v_i| v_i differs from it by more
+// than 10 % here, so it would fail.
+TEST(AeroTest, BodyDragIsTheQuadraticLawInObliqueAir) {
+  const Airframe a = Airframe::Thesis();
+  AeroParams p = TestParams();
+  p.rotor_radius = 0.0;
+  AirConfig c;
+  c.type = "constant";
+  c.mean = Eigen::Vector3d(3.0, -4.0, 2.0);
+  std::string error;
+  auto air = c.Make(&error);
+  ASSERT_TRUE(air) << error;
+  const Aerodynamics aero(p, air.get());
+  AnalyticPlant plant(a, nullptr, &aero), bare(a);
+  PlantState x;
+  x.body.p_W = Eigen::Vector3d(0, 0, 3);
+  x.body.euler = Eigen::Vector3d(0.3, -0.2, 0.7);
+  const ActuatorCommand stopped = Command(Eigen::Vector4d::Zero());
+  const Vector16d dx = plant.Derivative(0.0, x, stopped);
+  const Vector16d d0 = bare.Derivative(0.0, x, stopped);
+  const Eigen::Matrix3d r = RotationFromEuler(x.body.euler);
+  const Eigen::Vector3d v_b = r.transpose() * (-c.mean);
+  const Eigen::Vector3d f_b(-v_b.norm() * 0.03 * v_b.x(), -v_b.norm() * 0.04 * v_b.y(),
+                            -v_b.norm() * 0.05 * v_b.z());
+  const Eigen::Vector3d expected = r * f_b / a.mass;
+  EXPECT_LT(((dx - d0).segment<3>(3) - expected).norm(), 1e-12);
+  EXPECT_GT(expected.norm(), 0.1);  // m/s^2: a real force (0.19 m/s^2)
+  const Eigen::Vector3d per_axis =
+      r * (-p.body_drag.cwiseProduct(v_b.cwiseAbs()).cwiseProduct(v_b)) / a.mass;
+  EXPECT_GT((per_axis - expected).norm(), 0.1 * expected.norm());
+  // no torque: the drag acts through the COM
+  EXPECT_LT((dx - d0).segment<3>(6).norm(), 1e-15);
+}
+
 // GIVEN a level vehicle at rest at hover speed in a steady crosswind V along x WHEN the
 // derivative is evaluated THEN a_x = (4 k_h Omega V + c_x V^2) / m (H-force of four rotors and
 // body drag, both downwind), nothing else changes (no torque: the H-forces of opposite rotors
@@ -91,6 +130,36 @@ TEST(AeroTest, HoverInCrosswindFeelsHForceAndBodyDrag) {
   const Aerodynamics still_air(p, nullptr);
   AnalyticPlant plant2(a, nullptr, &still_air);
   EXPECT_NEAR(plant2.Derivative(0.0, moving, Command(x.omega))[3], expected, 1e-12);
+}
+
+// Issue 20 item 8: the H-force's yaw moment against its closed form. The hub of rotor i at
+// r_i = (x_i, y_i, z_i) from the COM moves with w x r_i = r (-y_i, x_i, 0) when the vehicle
+// yaws at r in still air at rest, so F_i = -k_h Omega r (-y_i, x_i, 0) (docs/physics.md: the
+// in-plane part of the hub's air-relative velocity) and (r_i x F_i)_z = x_i F_iy - y_i F_ix =
+// -k_h Omega r (x_i^2 + y_i^2) = -k_h Omega r l^2: four rotors at one speed give
+// tau_z = -4 k_h Omega l^2 r, a yaw damping (opposite to r). Roll and pitch get nothing (the
+// hubs are symmetric). GIVEN that state WHEN the derivative is evaluated with and without the
+// aerodynamics THEN I_zz times the difference in r_dot is tau_z to 1e-12 relative (round-off).
+TEST(AeroTest, HForceYawMomentIsTheClosedForm) {
+  for (const Airframe& a : {Airframe::Thesis(), Airframe::ThesisX()}) {
+    AeroParams p = TestParams();
+    p.rotor_radius = 0.0;
+    const Aerodynamics aero(p, nullptr);
+    AnalyticPlant plant(a, nullptr, &aero), bare(a);
+    PlantState x;
+    x.body.p_W = Eigen::Vector3d(0, 0, 3);
+    const double r = 2.0, om = a.HoverSpeed();
+    x.body.w_B = Eigen::Vector3d(0, 0, r);
+    x.omega = Eigen::Vector4d::Constant(om);
+    const Vector16d dx = plant.Derivative(0.0, x, Command(x.omega));
+    const Vector16d d0 = bare.Derivative(0.0, x, Command(x.omega));
+    const double l = a.arm_length;
+    const double expected = -4.0 * p.rotor_drag * om * l * l * r;
+    EXPECT_LT(expected, -0.01);  // N m: a real moment (-0.049)
+    EXPECT_NEAR(a.inertia.z() * (dx[8] - d0[8]), expected, 1e-12 * std::abs(expected));
+    EXPECT_NEAR(dx[6] - d0[6], 0.0, 1e-12);
+    EXPECT_NEAR(dx[7] - d0[7], 0.0, 1e-12);
+  }
 }
 
 // GIVEN hover speed at hub height z above the floor WHEN the derivative is evaluated THEN the

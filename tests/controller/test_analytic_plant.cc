@@ -90,6 +90,31 @@ TEST(AnalyticPlantTest, BldcSpeedReachesSteadyState) {
   EXPECT_NEAR(a.VMax(), 96.6, 0.05);
 }
 
+// Issue 20 item 8: the zero-speed floor of (3.42). With a0 > 0 the ODE alone gives
+// dOmega/dt = -a0 at Omega = 0, V = 0 (and -a0 + d V for V < a0/d), which would drive the rotor
+// backwards; the plant holds it at rest instead (docs/actuation.md: Omega stays in
+// [0, Omega_max]). GIVEN bldc mode, rotors at rest WHEN the derivative is evaluated at V = 0 and
+// at V = a0 / (2 d) THEN every dOmega/dt is exactly 0; at V = 2 a0 / d it is the ODE's +a0.
+// (The same on the MuJoCo plant: test_plugin, BldcZeroSpeedFloor.)
+TEST(AnalyticPlantTest, BldcZeroSpeedFloor) {
+  Airframe a = Airframe::Thesis();
+  a.mode = ActuationMode::kBldc;
+  ASSERT_GT(a.motor.a0, 0.0);
+  AnalyticPlant plant(a);
+  PlantState x;
+  x.body.p_W.z() = 100.0;
+  x.omega.setZero();
+  for (const double v : {0.0, a.motor.a0 / (2.0 * a.motor.d)}) {
+    ActuatorCommand cmd;
+    cmd.u.setConstant(v);
+    const Vector16d dx = plant.Derivative(0.0, x, cmd);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(dx[12 + i], 0.0) << "V " << v << " rotor " << i + 1;
+  }
+  ActuatorCommand up;
+  up.u.setConstant(2.0 * a.motor.a0 / a.motor.d);
+  EXPECT_NEAR(plant.Derivative(0.0, x, up)[12], a.motor.a0, 1e-12 * a.motor.a0);
+}
+
 // GIVEN the plus layout WHEN the mixer is built from the rotor positions THEN it is (3.38):
 // T = K_T sum s_i, tau_phi = l K_T (s4 - s2), tau_theta = l K_T (s3 - s1),
 // tau_psi = K_D (s1 - s2 + s3 - s4); and the allocation is its inverse (3.39). Exact

@@ -169,10 +169,7 @@ TEST(BatteryTest, CoulombCountingAtConstantCurrentIsTheClosedForm) {
   const Eigen::Vector4d u = Eigen::Vector4d::Constant(13.64);
   const double dt = 1e-3;
   b.Reset();
-  for (int k = 0; k < 20000; ++k) {
-    b.BeginStep(u, omega);
-    b.EndStep(dt);
-  }
+  for (int k = 0; k < 20000; ++k) b.Step(u, omega, dt);
   const double i = b.step_start().current;
   EXPECT_GT(i, 5.0);
   EXPECT_NEAR(b.soc(), 0.9 - i * 20.0 / (3600.0 * 0.05), 1e-12);
@@ -197,18 +194,16 @@ TEST(BatteryTest, VoltageFollowsItsOwnOdeAtConstantPower) {
   const double dt = 1e-3;
   b.Reset();
   for (int k = 1; k <= 20000; ++k) {
-    b.BeginStep(u, omega);
-    b.EndStep(dt);
+    b.Step(u, omega, dt);
     if (k % 5000 != 0) continue;
     const double t = k * dt;
     // (n b / 2) s^2 + n a s - K = 0, K = n a s0 + n b s0^2 / 2 - P t / 3600 / C
     const double kk = n * a0 + n * b1 / 2.0 - p * t / 3600.0 / c.capacity_ah;
     const double s = (-n * a0 + std::sqrt(n * a0 * n * a0 + 2.0 * n * b1 * kk)) / (n * b1);
     EXPECT_NEAR(b.soc(), s, 1e-6) << t;
-    b.BeginStep(u, omega);  // a probe: BeginStep solves, only EndStep moves the charge
-    EXPECT_NEAR(b.step_start().voltage, n * (a0 + b1 * s), n * b1 * 1e-6) << t;
-    EXPECT_NEAR(b.step_start().current, p / (n * (a0 + b1 * s)), 1e-6 * n * b1 * 6.0 / 20.0)
-        << t;
+    const SupplyPoint now = b.Solve(b.soc(), u, omega);  // a probe: Solve does not move the charge
+    EXPECT_NEAR(now.voltage, n * (a0 + b1 * s), n * b1 * 1e-6) << t;
+    EXPECT_NEAR(now.current, p / (n * (a0 + b1 * s)), 1e-6 * n * b1 * 6.0 / 20.0) << t;
   }
   EXPECT_LT(b.soc(), 0.75);  // a real draw: 28 % of the pack in 20 s
 }

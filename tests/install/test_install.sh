@@ -57,8 +57,10 @@ PY
   # compare starts from the installed scenario folder and gains files.
   "$q" compare --out "$tmp/out/compare" --duration 0.2 --zoom 0.1,0.15 --no-hold --threads 1 --quiet >/dev/null \
       || fail "compare: exit $?"
-  grep -qF "$share/apps/gains/thesis.yaml" "$tmp/out/compare/compare.csv" \
-      || fail "compare: gains not from the installed share folder"
+  # (the tables name a shipped file by its path in the data folder, here the installed share
+  # folder: the source tree is gone, so no other thesis.yaml could have been read)
+  grep -qF ",apps/gains/thesis.yaml," "$tmp/out/compare/compare.csv" \
+      || fail "compare: gains not named from the installed share folder"
   # The Python package (when the build has it): imported from the moved prefix, it finds the
   # installed models and flies a scenario with no source tree or QUADSIM_DATA_DIR.
   if [[ -d $build/python/quadsim ]]; then

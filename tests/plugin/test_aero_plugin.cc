@@ -50,6 +50,14 @@ TEST_F(MujocoTest, ShippedModelCarriesAeroCoefficientsAndFloor) {
   EXPECT_EQ(p.rotor_drag, 7e-5);
   EXPECT_EQ(p.rotor_radius, 0.12);
   EXPECT_EQ(p.floor_z, 0.0);
+  // every shipped model carries coefficients (models/README.md gives their sources)
+  for (const char* other : {"quadrotor_x.xml", "quadrotor_payload.xml", "crazyflie.xml", "heavy_lift.xml"}) {
+    const AeroParams& o = QuadModel::Load(ModelPath(other))->aero_params();
+    EXPECT_GT(o.body_drag.minCoeff(), 0.0) << other;
+    EXPECT_GT(o.rotor_drag, 0.0) << other;
+    EXPECT_GT(o.rotor_radius, 0.0) << other;
+    EXPECT_EQ(o.floor_z, 0.0) << other;
+  }
   // without the scene there is no floor: no ground effect
   auto bare = QuadModel::LoadString(testing_util::ShippedXmlWithoutScene("quadrotor.xml"), "bare");
   EXPECT_TRUE(std::isinf(bare->aero_params().floor_z));
@@ -104,6 +112,73 @@ TEST_F(MujocoTest, HoverInCrosswindFeelsHForceAndBodyDrag) {
   EXPECT_NEAR(d->qacc[v + 1], 0.0, 1e-12);
   EXPECT_NEAR(d->qacc[v + 2], a.gravity * (GroundEffectRatio(0.12, 3.0) - 1.0), 1e-10);
   for (int i = 3; i < 6; ++i) EXPECT_NEAR(d->qacc[v + i], 0.0, 1e-10) << i;
+}
+
+// The quadratic body drag F_B = -|v| C v (test_aero, BodyDragIsTheQuadraticLawInObliqueAir) on the
+// MuJoCo side, with the shipped coefficients (0.03, 0.03, 0.05): a tilted vehicle at rest, rotors
+// stopped, in an oblique steady wind; MuJoCo's linear acceleration with the aerodynamics minus
+// without is R (-|v| C R^T v_W) / m to 1e-12 m/s^2.
+TEST_F(MujocoTest, BodyDragIsTheQuadraticLawInObliqueAir) {
+  AirConfig c;
+  c.type = "constant";
+  c.mean = Eigen::Vector3d(3.0, -4.0, 2.0);
+  auto f = Make(c, /*no_rotor_terms=*/true);
+  const mjModel* m = f->quad->model();
+  mjData* d = f->d.get();
+  State x0;
+  x0.p_W = Eigen::Vector3d(0, 0, 3);
+  x0.euler = Eigen::Vector3d(0.3, -0.2, 0.7);
+  SetInitialState(*f->quad, x0, Eigen::Vector4d::Zero(), d);
+  WriteCommand(*f->quad, testing_util::IdealCommand(Eigen::Vector4d::Zero()), d);
+  mj_forward(m, d);
+  const int v = f->quad->qvel_adr();
+  const Eigen::Vector3d with(d->qacc[v], d->qacc[v + 1], d->qacc[v + 2]);
+  f->ctx.aero = nullptr;
+  mj_forward(m, d);
+  const Eigen::Vector3d without(d->qacc[v], d->qacc[v + 1], d->qacc[v + 2]);
+  const Eigen::Vector3d cb = f->quad->aero_params().body_drag;
+  const Eigen::Matrix3d r = RotationFromEuler(x0.euler);
+  const Eigen::Vector3d v_b = r.transpose() * (-c.mean);
+  const Eigen::Vector3d expected = r * (-v_b.norm() * cb.cwiseProduct(v_b)) / f->quad->airframe().mass;
+  EXPECT_LT((with - without - expected).norm(), 1e-12);
+  EXPECT_GT(expected.norm(), 0.1);
+}
+
+// The H-force's yaw moment, tau_z = -4 k_h Omega l^2 r (derived in test_aero,
+// HForceYawMomentIsTheClosedForm), on the MuJoCo side: the vehicle at rest in still air, yawing
+// at r, every rotor at hover speed; mjcb_passive's generalized force about body z (nothing else
+// adds to it: the gyroscopic term acts about x and y) is the closed form to 1e-9 relative (the
+// X model's sites are written to 10 digits, 0.3535533906 m: x^2 + y^2 is 0.25 to 4e-11).
+TEST_F(MujocoTest, HForceYawMomentIsTheClosedForm) {
+  for (const char* model : {"quadrotor.xml", "quadrotor_x.xml"}) {
+    AirConfig still;
+    auto f = Make(still);
+    f->quad = QuadModel::Load(ModelPath(model));
+    AeroParams p = f->quad->aero_params();
+    p.body_drag = Eigen::Vector3d(0.03, 0.03, 0.05);
+    p.rotor_drag = 7e-5;
+    p.rotor_radius = 0.0;  // no ground effect
+    f->aero = std::make_unique<Aerodynamics>(p, f->air.get());
+    f->ctx.quad = f->quad.get();
+    f->ctx.aero = f->aero.get();
+    f->d.reset(mj_makeData(f->quad->model()));
+    AttachContext(f->d.get(), &f->ctx);
+    mjData* d = f->d.get();
+    const Airframe& a = f->quad->airframe();
+    const double r = 2.0, om = a.HoverSpeed();
+    State x0;
+    x0.p_W = Eigen::Vector3d(0, 0, 3);
+    x0.w_B = Eigen::Vector3d(0, 0, r);
+    SetInitialState(*f->quad, x0, Eigen::Vector4d::Constant(om), d);
+    WriteCommand(*f->quad, testing_util::IdealCommand(Eigen::Vector4d::Constant(om)), d);
+    mj_forward(f->quad->model(), d);
+    const double l = a.arm_length;
+    const double expected = -4.0 * p.rotor_drag * om * l * l * r;
+    const int v = f->quad->qvel_adr();
+    EXPECT_NEAR(d->qfrc_passive[v + 5], expected, 1e-9 * std::abs(expected)) << model;
+    EXPECT_NEAR(d->qfrc_passive[v + 3], 0.0, 1e-12) << model;
+    EXPECT_NEAR(d->qfrc_passive[v + 4], 0.0, 1e-12) << model;
+  }
 }
 
 // Hover speed at COM heights z over the floor: thrust ratio 1/(1 - (R/(4z))^2), by hand.

@@ -102,6 +102,48 @@ INSTANTIATE_TEST_SUITE_P(Cases, FaultLockStepTest, ::testing::Range(0, 6),
                            return std::string(Cases()[info.param].name);
                          });
 
+// Issue 20 item 8: a dead rotor does not turn, so it has no H-force either. GIVEN the shipped
+// model's aerodynamics (body drag, H-force; ground effect off far above the floor) in air moving
+// at (3, 1, 0) m/s, rotor 1 dead from 0.25 s, WHEN both plants fly 1 s open loop (the case setup
+// of FaultLockStepTest: 20 rad/s, falling from 10 m) THEN they agree to test_plugin's RK4 goals,
+// 1e-8 m / 1e-6 rad (measured 1.9e-10 m / 1.4e-8 rad ideal, 1.3e-9 m / 1.2e-7 rad bldc: the air's
+// torques turn the vehicle more than in FaultLockStepTest, and MuJoCo's rotation error is second
+// order); a dead rotor that kept its H-force, k_h 20 rad/s 3 m/s = 4e-3 N for 0.75 s, would move
+// MuJoCo by ~1e-3 m.
+TEST_F(MujocoTest, DeadRotorInMovingAirMatchesAnalytic) {
+  for (const bool bldc : {false, true}) {
+    auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+    if (bldc) quad->SetMode(ActuationMode::kBldc);
+    AirConfig c;
+    c.type = "constant";
+    c.mean = Eigen::Vector3d(3, 1, 0);
+    std::string error;
+    const std::unique_ptr<AirField> air = c.Make(&error);
+    ASSERT_TRUE(air) << error;
+    AeroParams p = quad->aero_params();
+    ASSERT_GT(p.rotor_drag, 0.0);
+    p.rotor_radius = 0.0;  // no ground effect: the H-force is the term under test
+    const Aerodynamics aero(p, air.get());
+    const RotorFaults faults({Fault(0, RotorFaultType::kDead, 0.25)});
+    State x0;
+    x0.p_W.z() = 10.0;
+    const Eigen::Vector4d omega0 = Eigen::Vector4d::Constant(20.0);
+    ActuatorCommand u = IdealCommand(omega0);
+    if (bldc) {
+      for (int i = 0; i < 4; ++i) u.u[i] = quad->airframe().motor.SteadyVoltage(30.0 + i);
+    }
+    const LockStepResult r = FlyLockStep(*quad, x0, omega0, u, 1000, nullptr, &faults, &aero);
+    const LockStepResult still = FlyLockStep(*quad, x0, omega0, u, 1000, nullptr, &faults);
+    std::printf("[measured] dead rotor in moving air, %s: max gap %.3g m %.3g rad; the air moved "
+                "it %.3g m\n",
+                bldc ? "bldc" : "ideal", r.max_position_gap, r.max_angle_gap,
+                (r.mujoco.p_W - still.mujoco.p_W).norm());
+    EXPECT_LT(r.max_position_gap, 1e-8) << (bldc ? "bldc" : "ideal");
+    EXPECT_LT(r.max_angle_gap, 1e-6) << (bldc ? "bldc" : "ideal");
+    EXPECT_GT((r.mujoco.p_W - still.mujoco.p_W).norm(), 1e-2);  // the air acts
+  }
+}
+
 // GIVEN the thesis model in hover (ideal and bldc) WHEN rotor 1 (at +l on body x, yaw sign +1)
 // is dead THEN the actuator's generalized force loses exactly its thrust K_T s (world z, level
 // attitude), its moment -l K_T s about body y and its yaw reaction +K_D s about body z, and

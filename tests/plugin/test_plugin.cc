@@ -223,6 +223,83 @@ TEST_F(MujocoTest, GyroscopicTermByHand) {
   (void)omega;
 }
 
+// Issue 20 item 8: the zero-speed floor of (3.42) in mjcb_act_dyn, as on the analytic plant
+// (test_analytic_plant, BldcZeroSpeedFloor): GIVEN bldc mode, rotors at rest WHEN mj_forward at
+// V = 0 and V = a0 / (2 d) THEN act_dot is exactly 0 (the ODE alone: -a0 and -a0/2); at
+// V = 2 a0 / d it is +a0.
+TEST_F(MujocoTest, BldcZeroSpeedFloor) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  quad->SetMode(ActuationMode::kBldc);
+  const mjModel* m = quad->model();
+  DataPtr d(mj_makeData(m));
+  const MotorParams& p = quad->airframe().motor;
+  ASSERT_GT(p.a0, 0.0);
+  State x0;
+  x0.p_W.z() = 100.0;
+  SetInitialState(*quad, x0, Eigen::Vector4d::Zero(), d.get());
+  for (const double v : {0.0, p.a0 / (2.0 * p.d), 2.0 * p.a0 / p.d}) {
+    ActuatorCommand u;
+    u.u.setConstant(v);
+    WriteCommand(*quad, u, d.get());
+    mj_forward(m, d.get());
+    const double expected = v > p.a0 / p.d ? p.OmegaDot(0.0, v) : 0.0;
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(d->act_dot[quad->act_adr()[i]], expected, 1e-12 * p.a0)
+          << "V " << v << " rotor " << i + 1;
+      if (expected == 0.0) EXPECT_EQ(d->act_dot[quad->act_adr()[i]], 0.0);
+    }
+  }
+}
+
+// Writes the ideal command of `omega` at every stage and records the order of the callbacks.
+class IdealCommandHook : public ControlHook {
+ public:
+  IdealCommandHook(const QuadModel* q, const Eigen::Vector4d& omega) : q_(q), omega_(omega) {}
+  void Control(const mjModel*, mjData* d) override {
+    WriteCommand(*q_, IdealCommand(omega_), d);
+    ++calls;
+  }
+  int calls = 0;
+
+ private:
+  const QuadModel* q_;
+  Eigen::Vector4d omega_;
+};
+
+// Issue 20 item 1. MuJoCo 2.2.2 calls mjcb_passive before mjcb_control at every stage
+// (mj_fwdVelocity, then the control callback ahead of mj_fwdActuation), so an ideal-mode term
+// that reads ctrl there would see the command of the stage before. GIVEN ctrl holding an old
+// command (Omega_r = 20 rad/s) and a closed loop that writes a new one (Omega_r = -40 rad/s)
+// WHEN mj_forward THEN the gyroscopic torque is the new command's, +J_r Omega_r (Q, -P, 0), to
+// round-off (1e-15 N m on a 3e-7 N m term), and the law ran once (no extra evaluation).
+TEST_F(MujocoTest, IdealPassiveTermsUseTheCurrentStagesCommand) {
+  auto quad = QuadModel::Load(ModelPath("quadrotor.xml"));
+  const mjModel* m = quad->model();
+  DataPtr d(mj_makeData(m));
+  const Eigen::Vector4d now(300, 320, 300, 320);  // Omega_r = -40
+  IdealCommandHook hook(quad.get(), now);
+  RunContext ctx;
+  ctx.quad = quad.get();
+  ctx.hook = &hook;
+  AttachContext(d.get(), &ctx);
+  State x0;
+  x0.w_B = Eigen::Vector3d(0.5, -0.25, 0.0);
+  SetInitialState(*quad, x0, Eigen::Vector4d::Zero(), d.get());
+  WriteCommand(*quad, IdealCommand(Eigen::Vector4d(310, 300, 310, 300)), d.get());  // the old
+  hook.calls = 0;
+  mj_forward(m, d.get());
+  EXPECT_EQ(hook.calls, 1);
+  const double j_r = quad->airframe().j_r;
+  const double omega_r = quad->airframe().RelativeRotorSpeed(now);
+  ASSERT_NEAR(omega_r, -40.0, 1e-12);
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 3], j_r * omega_r * x0.w_B.y(), 1e-15);
+  EXPECT_NEAR(d->qfrc_passive[quad->qvel_adr() + 4], -j_r * omega_r * x0.w_B.x(), 1e-15);
+  // a whole RK4 step evaluates the law once per stage, as before
+  hook.calls = 0;
+  mj_step(m, d.get());
+  EXPECT_EQ(hook.calls, 4);
+}
+
 // --- The gyroscopic torque against MuJoCo's own multibody dynamics (issue 12).
 //
 // The reference is a model nobody here wrote the dynamics of: a free frame body carrying four

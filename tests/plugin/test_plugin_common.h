@@ -89,21 +89,24 @@ inline double AttitudeGap(const Eigen::Vector3d& euler_a, const Eigen::Vector3d&
 
 // Flies quad (MuJoCo, its own integrator and timestep) and the analytic plant (RK4, same dt)
 // from x0 with rotor speeds omega0 and the constant command u for `steps` steps, with the same
-// wind and rotor faults (either may be null). omega_analytic is the speed the rotors turn at.
+// wind, rotor faults and aerodynamics (any may be null). omega_analytic is the speed the rotors
+// turn at.
 inline LockStepResult FlyLockStep(const QuadModel& quad, const State& x0,
                                   const Eigen::Vector4d& omega0, const ActuatorCommand& u,
                                   int steps, const Disturbance* wind = nullptr,
-                                  const RotorFaults* faults = nullptr) {
+                                  const RotorFaults* faults = nullptr,
+                                  const Aerodynamics* aero = nullptr) {
   const mjModel* m = quad.model();
   DataPtr d(mj_makeData(m));
   RunContext ctx;
   ctx.quad = &quad;
   ctx.disturbance = wind;
   ctx.faults = faults;
+  ctx.aero = aero;
   AttachContext(d.get(), &ctx);
   SetInitialState(quad, x0, omega0, d.get());
   WriteCommand(quad, u, d.get());
-  AnalyticPlant plant(quad.airframe(), wind, nullptr, faults);
+  AnalyticPlant plant(quad.airframe(), wind, aero, faults);
   PlantState x;
   x.body = x0;
   x.omega = omega0;

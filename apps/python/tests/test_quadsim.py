@@ -279,3 +279,22 @@ def test_env_reset_with_a_seed_reseeds_the_wind(scenarios):
     direct = quadsim.Env(quadsim.load_scenario(path, QUIET + ["duration=1", wind, "seed=5"]),
                          action="wrench")
     assert np.array_equal(a, _wind_obs(direct, None))
+
+
+def test_a_path_with_a_nul_byte_and_negative_threads_are_refused(tmp_path, scenarios):
+    # issue 21 item 6: the NUL cut the path short (another file was read); threads=-5 was taken
+    path = os.path.join(scenarios, "circle.yaml")
+    with pytest.raises(quadsim.InputError, match="NUL byte"):
+        quadsim.load_scenario(path + "\0.txt")
+    study = tmp_path / "sweep.yaml"
+    study.write_text("base: " + path + "\nplant: analytic\n")
+    with pytest.raises(quadsim.InputError, match=r"key 'threads': must be >= 0"):
+        quadsim.sweep(str(study), threads=-5)
+
+
+def test_override_paths_resolve_against_the_working_folder(tmp_path, scenarios, monkeypatch):
+    # issue 21 item 8: as on the command line, a path in an override is the caller's
+    (tmp_path / "g.yaml").write_text("controller: bsmc\nc_x: 2\n")
+    monkeypatch.chdir(tmp_path)
+    s = quadsim.load_scenario(os.path.join(scenarios, "setpoint.yaml"), ["gains=g.yaml"])
+    assert s.controller == "bsmc"  # apps/scenarios/g.yaml does not exist: it read ./g.yaml
