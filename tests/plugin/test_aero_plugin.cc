@@ -52,7 +52,8 @@ TEST_F(MujocoTest, ShippedModelCarriesAeroCoefficientsAndFloor) {
   EXPECT_EQ(p.floor_z, 0.0);
   // every shipped model carries coefficients (models/README.md gives their sources)
   for (const char* other : {"quadrotor_x.xml", "quadrotor_payload.xml", "crazyflie.xml", "heavy_lift.xml"}) {
-    const AeroParams& o = QuadModel::Load(ModelPath(other))->aero_params();
+    const auto model = QuadModel::Load(ModelPath(other));  // keep it alive: o refers into it
+    const AeroParams& o = model->aero_params();
     EXPECT_GT(o.body_drag.minCoeff(), 0.0) << other;
     EXPECT_GT(o.rotor_drag, 0.0) << other;
     EXPECT_GT(o.rotor_radius, 0.0) << other;
