@@ -24,7 +24,9 @@ namespace {
 
 class Writer {
  public:
-  void Raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
+  void Raw(const void* p, std::size_t n) {
+    if (n != 0) out_.append(static_cast<const char*>(p), n);  // p may be null when n is 0
+  }
   void Num(double v) { Raw(&v, sizeof v); }
   void Int(std::int64_t v) { Raw(&v, sizeof v); }
   void Str(const std::string& s) {
@@ -46,6 +48,7 @@ class Reader {
   explicit Reader(const std::string& in) : in_(in) {}
   bool Raw(void* p, std::size_t n) {
     if (!ok_ || in_.size() - pos_ < n) return ok_ = false;
+    if (n == 0) return true;  // p may be an empty vector's null data(): memcpy must not see it
     std::memcpy(p, in_.data() + pos_, n);
     pos_ += n;
     return true;
