@@ -35,13 +35,9 @@ inline int HeaderActuator(const mjModel* m) {
   return -1;
 }
 
-// GetContext's read, inline: the callbacks below ask for the context several times per stage
-// (ActBias once per rotor), and an out-of-line call costs more than the read.
+// The run's context, or null when the model has no userdata slot for it.
 inline RunContext* ContextOf(const mjModel* m, const mjData* d) {
-  if (m->nuserdata < 1) return nullptr;
-  RunContext* ctx = nullptr;
-  std::memcpy(&ctx, d->userdata, sizeof(ctx));
-  return ctx;
+  return m->nuserdata < 1 ? nullptr : GetContext(d);
 }
 
 // The run's rotor faults, or null (none, or no context).
@@ -220,12 +216,6 @@ void AttachContext(mjData* d, RunContext* ctx) {
   static_assert(sizeof(RunContext*) <= sizeof(mjtNum), "pointer must fit one mjtNum");
   std::memset(d->userdata, 0, sizeof(mjtNum));
   std::memcpy(d->userdata, &ctx, sizeof(ctx));
-}
-
-RunContext* GetContext(const mjData* d) {
-  RunContext* ctx = nullptr;
-  std::memcpy(&ctx, d->userdata, sizeof(ctx));
-  return ctx;
 }
 
 }  // namespace quadsim

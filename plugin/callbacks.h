@@ -9,6 +9,8 @@
 #ifndef QUADSIM_PLUGIN_CALLBACKS_H_
 #define QUADSIM_PLUGIN_CALLBACKS_H_
 
+#include <cstring>
+
 #include <mujoco/mujoco.h>
 
 #include "controller/aero/aero.h"
@@ -52,9 +54,15 @@ struct RunContext {
   bool command_written = false;
 };
 
-// Stores/reads the context pointer in d->userdata (the model needs nuserdata >= 1).
+// Stores/reads the context pointer in d->userdata (the model needs nuserdata >= 1). GetContext
+// is inline: the callbacks read it several times per integrator stage (ActBias once per rotor),
+// where an out-of-line call costs more than the read.
 void AttachContext(mjData* d, RunContext* ctx);
-RunContext* GetContext(const mjData* d);
+inline RunContext* GetContext(const mjData* d) {
+  RunContext* ctx = nullptr;
+  std::memcpy(&ctx, d->userdata, sizeof(ctx));
+  return ctx;
+}
 
 }  // namespace quadsim
 

@@ -503,8 +503,7 @@ Eigen::Vector4d ReadRotorSpeeds(const QuadModel& quad, const mjData* d) {
   }
   // dead rotors do not turn (the run's faults, through the context; d->time is the stage's)
   if (quad.model()->nuserdata >= 1) {
-    const RunContext* ctx = nullptr;
-    std::memcpy(&ctx, d->userdata, sizeof(ctx));  // GetContext
+    const RunContext* ctx = GetContext(d);
     if (ctx != nullptr && ctx->faults != nullptr && !ctx->faults->empty()) {
       w = ctx->faults->Speeds(d->time, w);
     }

@@ -4,7 +4,8 @@
 # across work trees of one checkout (CCACHE_BASEDIR makes its keys relative to the tree's parent).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-launcher=()
+# Without ccache the launcher is set empty, so a build folder configured with it keeps building.
+launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER= -DCMAKE_C_COMPILER_LAUNCHER=)
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(cd .. && pwd)}"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)

@@ -22,7 +22,8 @@
 # --check mode every job flies the shipped inputs, so each file is checked against its own
 # command. Compared: every text file byte for byte (no file under results/ holds a wall-clock
 # value); figures (.png) are regenerated but not compared. The README's study tables are checked
-# too (--check without --only: the tables --readme prints must appear in README.md verbatim).
+# too (--check and --cheap --check, without --only: the tables --readme prints from the shipped
+# results and six short thesis runs must appear in README.md verbatim; a few seconds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -155,7 +156,7 @@ for j in "${jobs[@]}"; do
 done
 [[ -n $only && $ran == 0 ]] && { echo "reproduce.sh: no job named '$only' (--list)" >&2; exit 2; }
 
-if [[ $check == 1 && -z $only && $cheap == 0 ]]; then
+if [[ $check == 1 && -z $only ]]; then
   # the README's study tables must be the ones the shipped results give
   mkdir -p "$work/thesis_runs"
   readme_tables "$work/thesis_runs" >"$work/tables.md"

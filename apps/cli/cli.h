@@ -34,13 +34,9 @@ void AddSweepCommand(CLI::App& app, int* exit_code);
 void AddCompareCommand(CLI::App& app, int* exit_code);
 void AddTuneCommand(CLI::App& app, int* exit_code);
 
-// True when stderr is a terminal (live progress and summaries are shown only then;
-// apps/cli/console.h says what is printed otherwise).
-bool StderrIsTerminal();
-
-// The wall-clock time limit of one flight of a control-law library (docs/own-law.md): a call
-// that never returns is stopped after it. `--time-limit SECONDS` on run, sweep, compare, tune.
-constexpr double kDefaultTimeLimit = 600.0;
+// `--time-limit SECONDS` on run, sweep, compare and tune: the wall-clock time one call into a
+// control-law library may take (default kDefaultLawCallTimeLimit, apps/study/studies.h; 0:
+// none; docs/own-law.md).
 void AddTimeLimitOption(CLI::App* cmd, double* seconds);
 
 }  // namespace quadsim

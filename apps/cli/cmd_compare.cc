@@ -5,7 +5,6 @@
 //
 // BSMC vs SMC vs BSC on the thesis circle (thesis Table 5-5, Figs. 5.37-5.41).
 // See apps/studies/README.md.
-#include <unistd.h>
 
 #include <cmath>
 #include <algorithm>
@@ -77,7 +76,7 @@ int RunCompareCommand(CompareCliOptions o) {
   const std::string out_dir = o.out.empty() ? (fs::path("out") / "compare").string() : o.out;
   std::unique_ptr<StagedOutputDir> out;
   try {
-    out = std::make_unique<StagedOutputDir>(out_dir);
+    out = std::make_unique<StagedOutputDir>(out_dir, std::vector<std::string>{"compare.csv"});
   } catch (const OutputError& e) {
     std::fprintf(stderr, "quadsim compare: key '--out': %s\n", EscapeControl(e.what()).c_str());
     return kExitBadInput;

@@ -1,16 +1,11 @@
 // quadsim run SCENARIO.yaml [--out DIR] [--no-video] [--set key=value ...] [--quiet]
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apps/cli/cli.h"
@@ -21,7 +16,7 @@
 #include "apps/io/outputs.h"
 #include "apps/run/runner.h"
 #include "apps/io/scenario.h"
-#include "apps/study/crash_report.h"
+#include "apps/study/studies.h"
 #include "controller/abi/law_call.h"
 #include "controller/sim/columns.h"
 #include "controller/sim/metrics.h"
@@ -50,7 +45,7 @@ struct RunCliOptions {
   std::string out;
   bool no_video = false;
   bool quiet = false;
-  double time_limit = kDefaultTimeLimit;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::vector<std::string> sets;
 };
 
@@ -77,60 +72,6 @@ std::string ProgressText(const std::string& name, const Progress& p, bool live) 
   }
   return text;
 }
-
-// The flight's time limit (a library law's call that never returns): a watchdog thread that,
-// when the flight is not over after `limit` seconds of wall time, stops the process naming the
-// library, the call and the flight time it is stuck at (apps/cli/guard.h: the staging goes).
-class FlightWatchdog {
- public:
-  FlightWatchdog(double limit, const std::string& library, const LawCallSite* site)
-      : limit_(limit), library_(library), site_(site) {
-    if (limit_ > 0) thread_ = std::thread([this] { Watch(); });
-  }
-  ~FlightWatchdog() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
-  }
-  FlightWatchdog(const FlightWatchdog&) = delete;
-  FlightWatchdog& operator=(const FlightWatchdog&) = delete;
-
- private:
-  void Watch() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (cv_.wait_for(lock, std::chrono::duration<double>(limit_), [this] { return done_; })) {
-      return;
-    }
-    char t[64];
-    SafeText text(t, sizeof t);
-    text.AddSeconds(site_->t.load());
-    const char* in = site_->library.load();
-    const char* function = site_->function.load();
-    StopProcess("control law library '" + library_ + "': the flight was not over after its time "
-                    "limit of " + SafeNumber(limit_) + " s wall (--time-limit)" +
-                    (in != nullptr && function != nullptr
-                         ? std::string(", stuck in ") + function + " at t = " + text.c_str() +
-                               " s"
-                         : std::string()),
-                kExitInternal);
-  }
-  static std::string SafeNumber(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-  }
-
-  double limit_;
-  std::string library_;
-  const LawCallSite* site_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool done_ = false;
-  std::thread thread_;
-};
 
 // The run summary's line on the rotor commands that cannot be flown (docs/metrics.md).
 std::string InfeasibleLine(const Scenario& s, const MetricsResult& m) {
@@ -226,14 +167,9 @@ int RunCommand(const RunCliOptions& o) {
     // Up front: what the airframe cannot do (always, like MuJoCo's warnings) and, unless -q,
     // which model values the scenario overrides (both are in metrics.json too).
     const AirframeReport report = CheckAirframe(s);
-    const std::vector<std::string> lines = report.Lines();
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      if (i < report.WarningCount()) {
-        console.Warning(s.name, lines[i].substr(std::string("warning: ").size()));
-      } else {
-        console.Note(s.name + ": " + lines[i]);
-      }
-    }
+    for (const std::string& w : report.warnings) console.Warning(s.name, w);
+    for (const std::string& w : report.flight_warnings) console.Warning(s.name, w);
+    for (const std::string& n : report.OverrideNotes()) console.Note(s.name + ": " + n);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "quadsim: %s\n", e.what());
     return kExitBadInput;
@@ -241,7 +177,9 @@ int RunCommand(const RunCliOptions& o) {
   const std::string out_dir = o.out.empty() ? (fs::path("out") / s.name).string() : o.out;
   std::unique_ptr<StagedOutputDir> out;
   try {
-    out = std::make_unique<StagedOutputDir>(out_dir);
+    out = std::make_unique<StagedOutputDir>(out_dir,
+                                            std::vector<std::string>{"metrics.json",
+                                                                     "timeseries.csv"});
   } catch (const OutputError& e) {
     std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.scenario).c_str(),
                  EscapeControl(e.what()).c_str());
@@ -293,9 +231,15 @@ int RunCommand(const RunCliOptions& o) {
   };
   RunResult r;
   try {
-    // a library law's flight has a time limit (a call that never returns stops the process)
-    FlightWatchdog watchdog(s.law ? o.time_limit : 0.0, s.law ? s.law->path() : std::string(),
-                            ThisThreadLawCall());
+    // a call into a library law has a time limit: one that never returns stops the process
+    // naming the library, the call and the flight time (apps/cli/guard.h: the staging goes)
+    const std::string library = s.law ? s.law->path() : std::string();
+    LawCallWatchdog watchdog(s.law ? o.time_limit : 0.0, ThisThreadLawCall(),
+                             [&](const char* function, double t) {
+                               StopProcess(LawCallTimeLimitText(library, function, t,
+                                                                o.time_limit),
+                                           kExitInternal);
+                             });
     r = RunScenario(s, ro);
   } catch (const ScenarioError& e) {
     cleanup();
@@ -360,13 +304,11 @@ int RunCommand(const RunCliOptions& o) {
 
 }  // namespace
 
-bool StderrIsTerminal() { return isatty(STDERR_FILENO) != 0; }
-
 void AddTimeLimitOption(CLI::App* cmd, double* seconds) {
   cmd->add_option("--time-limit", *seconds,
-                  "wall-clock seconds a flight of a control-law library may take before it is "
-                  "stopped (0: none; docs/own-law.md)")
-      ->check(CLI::NonNegativeNumber)
+                  "wall-clock seconds one call into a control-law library may take before its "
+                  "flight is stopped (0: none; docs/own-law.md)")
+      ->check(CLI::Range(0.0, 1e7))  // up to 115 days: std::chrono's nanoseconds stay in range
       ->capture_default_str();
 }
 

@@ -3,7 +3,6 @@
 // A grid of flights over mass, wind level, controller, actuation mode and seed around a base
 // scenario, in parallel (runs.csv, runs/NNNN.json, overlay figures), or with an `envelope:`
 // section the load envelope by bisection (envelope.csv, envelope.md). See apps/studies/README.md.
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -31,7 +30,7 @@ struct SweepCliOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
-  double time_limit = kDefaultTimeLimit;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::vector<std::string> sets;
 };
 
@@ -48,7 +47,8 @@ int RunSweepCommand(const SweepCliOptions& o) {
       o.out.empty() ? (fs::path("out") / "sweep" / fs::path(o.file).stem()).string() : o.out;
   std::unique_ptr<StagedOutputDir> out;
   try {
-    out = std::make_unique<StagedOutputDir>(out_dir);
+    out = std::make_unique<StagedOutputDir>(
+        out_dir, std::vector<std::string>{spec.envelope.enabled ? "envelope.csv" : "runs.csv"});
   } catch (const OutputError& e) {
     std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
                  EscapeControl(e.what()).c_str());

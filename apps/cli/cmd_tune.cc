@@ -3,7 +3,6 @@
 // Particle swarm optimisation of controller gains (thesis §4.3) on a weighted set of scenarios;
 // writes gains.yaml (usable by any scenario's `gains:`), convergence.csv/.png and tune.json.
 // The TUNE.yaml format is in apps/studies/README.md.
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -30,7 +29,7 @@ struct TuneCliOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
-  double time_limit = kDefaultTimeLimit;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::vector<std::string> sets;
 };
 
@@ -62,7 +61,7 @@ int RunTuneCommand(const TuneCliOptions& o) {
       o.out.empty() ? (fs::path("out") / "tune" / fs::path(o.file).stem()).string() : o.out;
   std::unique_ptr<StagedOutputDir> out;
   try {
-    out = std::make_unique<StagedOutputDir>(out_dir);
+    out = std::make_unique<StagedOutputDir>(out_dir, std::vector<std::string>{"gains.yaml"});
   } catch (const OutputError& e) {
     std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.file).c_str(),
                  EscapeControl(e.what()).c_str());

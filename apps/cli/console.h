@@ -6,7 +6,8 @@
 //   progress      on a terminal a live line rewritten in place; otherwise a line every
 //                 kProgressEvery seconds (the environment's QUADSIM_PROGRESS_EVERY, in
 //                 seconds, when set); -q / --quiet silences it;
-//   status        always one final line (Console::Status).
+//   status        always one final line (Console::Status); on a terminal `run` prints its
+//                 summary table instead (docs/contracts.md).
 #ifndef QUADSIM_APPS_CLI_CONSOLE_H_
 #define QUADSIM_APPS_CLI_CONSOLE_H_
 
@@ -23,7 +24,6 @@ class Console {
   explicit Console(bool quiet);
   // stderr is a terminal and not quiet: live progress, headers and summary tables.
   bool live() const { return live_; }
-  bool quiet() const { return quiet_; }
   // A progress text (no newline). Thread-safe.
   void Progress(const std::string& text);
   // Ends a live progress line (a newline on a terminal after a Progress).

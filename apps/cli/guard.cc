@@ -21,15 +21,12 @@ struct Slot {
   char created[kPath];
 };
 Slot g_slots[kSlots];
+// Set by the first of the interrupt handler and StopProcess to end the process: the other then
+// only waits for it (a signal mask is per thread, so a SIGINT on the main thread could otherwise
+// remove the folders and print a second time while the watchdog's thread stops the process).
+std::atomic<bool> g_stopping{false};
 
-void WriteAll(const char* s, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(STDERR_FILENO, s, n);
-    if (w <= 0) return;
-    s += w;
-    n -= static_cast<std::size_t>(w);
-  }
-}
+void WriteAll(const char* s, std::size_t n) { WriteAllFd(STDERR_FILENO, s, n); }
 
 void RemoveGuarded() {
   for (Slot& s : g_slots) {
@@ -40,6 +37,9 @@ void RemoveGuarded() {
 }
 
 void OnInterrupt(int sig) {
+  if (g_stopping.exchange(true)) {
+    for (;;) ::pause();  // StopProcess is ending the process
+  }
   RemoveGuarded();
   char buf[160];
   SafeText text(buf, sizeof buf);
@@ -75,22 +75,13 @@ void OnCrash(int sig) {
 void InstallSignalGuard() {
   static std::atomic<bool> installed{false};
   if (installed.exchange(true)) return;
-  // a stack overflow in a law still gets its message
-  static char alt_stack[64 * 1024];
-  stack_t ss;
-  std::memset(&ss, 0, sizeof ss);
-  ss.ss_sp = alt_stack;
-  ss.ss_size = sizeof alt_stack;
-  ::sigaltstack(&ss, nullptr);
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
   sigfillset(&sa.sa_mask);  // one handler at a time
   sa.sa_handler = OnInterrupt;
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
-  sa.sa_handler = OnCrash;
-  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;  // a crash inside the handler ends it by default
-  for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::sigaction(sig, &sa, nullptr);
+  InstallCrashHandlers(OnCrash);  // a stack overflow in a law still gets its message
 }
 
 int GuardStaging(const std::string& stage, const std::string& created_dir) {
@@ -111,10 +102,14 @@ void UnguardStaging(int slot) {
 }
 
 void StopProcess(const std::string& message, int code) {
-  // no handler may run while the folders go (a SIGINT now would remove them twice)
+  // no interrupt handler may run while the folders go (on this thread: the mask; on another:
+  // g_stopping, which makes it wait)
   sigset_t all;
   sigfillset(&all);
   ::pthread_sigmask(SIG_BLOCK, &all, nullptr);
+  if (g_stopping.exchange(true)) {
+    for (;;) ::pause();  // an interrupt is ending the process
+  }
   RemoveGuarded();
   const std::string line = "\nquadsim: " + message + "; partial outputs removed\n";
   WriteAll(line.c_str(), line.size());

@@ -62,13 +62,32 @@ std::set<std::string> ManifestNames(const fs::path& manifest) {
   return names;
 }
 
+// A final name in the way that the previous run did not write is the user's: refused.
+template <class Names>
+void RefuseUsersFiles(const std::string& dir, const std::set<std::string>& previous,
+                      const Names& names) {
+  std::error_code ec;
+  for (const std::string& name : names) {
+    const fs::path to = fs::path(dir) / name;
+    const bool exists = fs::symlink_status(to, ec).type() != fs::file_type::not_found;
+    if (previous.count(name) == 0 && exists) {
+      throw OutputConflict(to.string() + ": exists and was not written by an earlier quadsim "
+                           "run into this folder (not in its " + kManifest + "): quadsim does not "
+                           "replace your files; move it or choose another --out");
+    }
+  }
+}
+
 }  // namespace
 
-StagedOutputDir::StagedOutputDir(std::string dir) : dir_(std::move(dir)) {
+StagedOutputDir::StagedOutputDir(std::string dir, const std::vector<std::string>& sure_names)
+    : dir_(std::move(dir)) {
   created_ = PrepareOutputDir(dir_);
+  // the files the command writes in any case: refused now rather than after the work
+  RefuseUsersFiles(dir_, ManifestNames(fs::path(dir_) / kManifest), sure_names);
   RemoveStaleStaging(dir_);
   static std::atomic<unsigned> counter{0};
-  stage_ = (fs::path(dir_) / (".quadsim-partial." + std::to_string(::getpid()) + "." +
+  stage_ = (fs::path(dir_) / (std::string(kStaging) + std::to_string(::getpid()) + "." +
                               std::to_string(counter++)))
                .string();
   std::error_code ec;
@@ -101,22 +120,13 @@ void StagedOutputDir::Commit() {
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(stage_, ec)) names.insert(e.path().filename());
   if (ec) throw OutputError(stage_ + ": cannot list the staged outputs: " + ec.message());
-  // A final name in the way that the previous run did not write is the user's: refused before
-  // anything is removed or moved.
-  for (const std::string& name : names) {
-    const fs::path to = fs::path(dir_) / name;
-    const bool exists = fs::symlink_status(to, ec).type() != fs::file_type::not_found;
-    if (previous.count(name) == 0 && exists) {
-      throw OutputConflict(to.string() + ": exists and was not written by an earlier quadsim "
-                           "run into this folder (not in its " + kManifest + "): quadsim does not "
-                           "replace your files; move it or choose another --out");
-    }
-  }
+  // A user's file in the way: refused before anything is removed or moved.
+  RefuseUsersFiles(dir_, previous, names);
   for (const std::string& name : previous) fs::remove_all(fs::path(dir_) / name, ec);
-  // 2. The new files, by rename (the staging folder is inside dir: the same file system).
+  // 2. The new files, by rename (the staging folder is inside dir: the same file system; no
+  // name is in the way any more: the previous run's are gone and none is the user's).
   for (const std::string& name : names) {
     const fs::path to = fs::path(dir_) / name;
-    fs::remove_all(to, ec);
     fs::rename(fs::path(stage_) / name, to, ec);
     if (ec) throw OutputError(to.string() + ": cannot move the output into place: " + ec.message());
   }

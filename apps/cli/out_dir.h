@@ -26,8 +26,10 @@ struct OutputConflict : OutputError {
 class StagedOutputDir {
  public:
   // Creates `dir` if needed and the staging folder in it. Throws OutputError
-  // (apps/io/outputs.h) when the folder cannot be used.
-  explicit StagedOutputDir(std::string dir);
+  // (apps/io/outputs.h) when the folder cannot be used, and OutputConflict when one of
+  // `sure_names` (files the command writes in any case, e.g. metrics.json) is the user's: then
+  // before any work, not only at Commit.
+  explicit StagedOutputDir(std::string dir, const std::vector<std::string>& sure_names = {});
   // Not committed: removes the staging folder, and `dir` if this object created it and it is
   // empty.
   ~StagedOutputDir();

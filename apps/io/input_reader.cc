@@ -132,12 +132,16 @@ std::string SyntaxHint(const std::string& text, int line, const std::string& msg
              std::to_string(tab + 1) + ": YAML indents with spaces only)";
     }
   }
+  // yaml-cpp's texts (yaml-cpp/exceptions.h): "end of map flow not found", "end of sequence
+  // flow not found" for an unclosed { or [; "end of map not found", "end of sequence not
+  // found", "illegal map value", "illegal block entry" for a block whose indentation is off
+  if (msg.find("flow not found") != std::string::npos) {
+    return " (a '{' or '[' opened on this line or before it is not closed)";
+  }
   if (msg.find("end of map not found") != std::string::npos ||
       msg.find("end of sequence not found") != std::string::npos ||
       msg.find("illegal map value") != std::string::npos ||
-      msg.find("block sequence entries are not allowed") != std::string::npos) {
-    const bool flow = msg.find("flow") != std::string::npos;
-    if (flow) return " (a '{' or '[' opened before this line is not closed)";
+      msg.find("illegal block entry") != std::string::npos) {
     return " (check the indentation of line " + std::to_string(line + 1) +
            " against the lines above it: the keys of one map start in the same column, a "
            "nested map is indented further, and 'key: value' needs a space after the colon)";

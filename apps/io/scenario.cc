@@ -300,18 +300,19 @@ void ReadPluginLaw(InputReader& parent, const YAML::Node& n, Scenario* s) {
   s->where["controller.plugin"] = choice.where;
   // A scenario written for a built-in law (the shipped ones set `switching` or `gains`) flown
   // with a library through --set: the refusal says exactly what to add.
+  const char* first = nullptr;  // the first of them given: the refusal is at its line
   std::string unset;
   for (const char* key : {"gains", "gains_override", "switching"}) {
-    if (parent.Get(key).IsDefined()) unset += std::string(unset.empty() ? "" : " ") + "--set '" + key + "=~'";
+    if (!parent.Get(key).IsDefined()) continue;
+    if (first == nullptr) first = key;
+    unset += std::string(unset.empty() ? "" : " ") + "--set '" + key + "=~'";
   }
-  for (const char* key : {"gains", "gains_override", "switching"}) {
-    const YAML::Node g = parent.Get(key);
-    if (g.IsDefined()) {
-      parent.Fail(key, g, std::string("applies to the built-in laws (bsmc, smc, bsc), not to "
-                                      "the loaded law '") + s->controller +
-                              "': use controller.params; to fly the library on this scenario, "
-                              "add " + unset + " (quoted: the shell expands an unquoted ~)");
-    }
+  if (first != nullptr) {
+    parent.Fail(first, parent.Get(first),
+                std::string("applies to the built-in laws (bsmc, smc, bsc), not to the loaded "
+                            "law '") + s->controller +
+                    "': use controller.params; to fly the library on this scenario, add " + unset +
+                    " (quoted: the shell expands an unquoted ~)");
   }
 }
 
@@ -460,17 +461,21 @@ SensorConfig ReadSensors(InputReader& parent, unsigned long long seed, double dt
     for (const std::string& r : RawRigNames()) names.push_back(r);
     const std::string name = parent.Choice("sensors", "perfect", names);
     RawSensorConfig raw;
-    if (RawRig(name, &raw)) {
+    const bool is_rig = RawRig(name, &raw);
+    if (is_rig) {
       *rig = name;
-      const std::string error = ValidateRawSensorConfig(raw, dt);
-      if (!error.empty()) {
-        std::ostringstream os;
-        os << error << " (the rig's value, with dt = " << dt << " s)";
-        parent.Fail("sensors", n, os.str());
-      }
-      return c;
+    } else {
+      SensorPreset(name, &c);
     }
-    SensorPreset(name, &c);
+    const std::string error =
+        is_rig ? ValidateRawSensorConfig(raw, dt) : ValidateSensorConfig(c, dt);
+    if (!error.empty()) {
+      std::ostringstream os;
+      os << error << " (the " << (is_rig ? "rig" : "preset") << "'s value, with dt = " << dt
+         << " s)";
+      parent.Fail("sensors", n, os.str());
+    }
+    return c;
   } else {
     InputReader r = parent.Sub(n, "sensors");
     if (r.Has("preset")) {
@@ -509,13 +514,6 @@ SensorConfig ReadSensors(InputReader& parent, unsigned long long seed, double dt
     r.Finish();
     return c;
   }
-  const std::string error = ValidateSensorConfig(c, dt);
-  if (!error.empty()) {
-    std::ostringstream os;
-    os << error << " (the preset's value, with dt = " << dt << " s)";
-    parent.Fail("sensors", n, os.str());
-  }
-  return c;
 }
 
 // `faults`: a list of {rotor: 1..4, type: loss | stuck | dead, at: s, eta: 0..1, ramp: s}
@@ -623,9 +621,10 @@ Scenario ReadScenario(InputReader r) {
           for (auto it = go.begin(); it != go.end(); ++it) {
             if (it->first.Scalar() == k) at = it->first;
           }
+          // (the probe's value is not the user's: only its "unknown gain key" is reported)
           Gains probe = s.gains;
           const std::string error = probe.Apply({{k, "1"}});
-          g.Fail(k, at, error.empty() ? "has no value (expected a number)" : error);
+          g.Fail(k, at, error.rfind("unknown gain key", 0) == 0 ? error : "has no value");
         }
         const std::string error = s.gains.Apply({{k, g.ToScalar(k, v)}});
         if (!error.empty()) g.Fail(k, v, error);

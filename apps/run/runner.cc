@@ -3,7 +3,6 @@
 #include <sys/mman.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -549,11 +548,12 @@ std::unique_ptr<StateSensor> MakeSensor(const Scenario& s) {
     RawSensorConfig raw;
     RawRig(s.rig, &raw);
     raw.seed = s.sensors.seed;
+    // the reader admits only truth (no rig), complementary and ekf
     const EstimatorKind kind =
         s.estimator == "ekf" ? EstimatorKind::kEkf : EstimatorKind::kComplementary;
     std::unique_ptr<EstimatedStateSensor> sensor =
         EstimatedStateSensor::Create(raw, kind, s.dt, &error);
-    if (!sensor) throw ScenarioError(s.file + ": key 'sensors': " + error);
+    if (!sensor) throw ScenarioError(Where(s, "sensors") + error);
     return sensor;
   }
   if (s.sensors.Perfect()) return nullptr;
@@ -604,14 +604,9 @@ std::size_t ValidateScenarios(const std::vector<const Scenario*>& scenarios, int
       checks[g].refused = r;
     }
   });
-  // Then every scenario on its own (cheap). Errors are kept by index and the lowest rethrown
-  // (ParallelFor's own rethrow may skip a lower job once one failed): the error reported is the
-  // first in the given order, on any thread count; jobs after a known error are skipped.
-  const int n = static_cast<int>(scenarios.size());
-  std::vector<std::exception_ptr> errors(scenarios.size());
-  std::atomic<int> first_error{n};
-  ParallelFor(n, threads, [&](int i) {
-    if (i > first_error.load()) return;
+  // Then every scenario on its own (cheap): the error reported is the first in the given order,
+  // on any thread count (ParallelFor rethrows the lowest index's).
+  ParallelFor(static_cast<int>(scenarios.size()), threads, [&](int i) {
     const Scenario& s = *scenarios[i];
     try {
       const ModelCheck& c = checks[group[i]];
@@ -621,19 +616,10 @@ std::size_t ValidateScenarios(const std::vector<const Scenario*>& scenarios, int
       std::unique_ptr<Disturbance> wind = MakeWind(s);
       std::unique_ptr<AirField> air = MakeAir(s);
     } catch (const ScenarioError& e) {
-      try {
-        if (on_error) on_error(i, e);
-        throw;
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-      for (int cur = first_error.load(); i < cur && !first_error.compare_exchange_weak(cur, i);) {
-      }
+      if (on_error) on_error(i, e);  // may throw its own error instead
+      throw;
     }
   });
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
   return first.size();
 }
 
@@ -641,7 +627,7 @@ std::string StageSwitchingWarning(const Scenario& s) {
   if (s.control_rate != 0.0 || s.law || s.make_controller || s.integrator != "rk4") return "";
   if (s.gains.law() == ControlLaw::kBsc) return "";  // no switching term
   std::string loops;
-  for (int c = 0; c < 6; ++c) {
+  for (int c = 0; c < static_cast<int>(s.gains.switching.size()); ++c) {
     if (s.gains.switching[c].type != SwitchingType::kSign) continue;
     loops += (loops.empty() ? "" : ", ") + std::string(ChannelSuffix(c));
   }
@@ -657,13 +643,19 @@ std::vector<std::string> AirframeReport::Lines() const {
   std::vector<std::string> lines;
   for (const std::string& w : warnings) lines.push_back("warning: " + w);
   for (const std::string& w : flight_warnings) lines.push_back("warning: " + w);
+  for (const std::string& n : OverrideNotes()) lines.push_back(n);
+  return lines;
+}
+
+std::vector<std::string> AirframeReport::OverrideNotes() const {
+  std::vector<std::string> notes;
   for (const auto& [key, v] : overrides.items()) {
     std::ostringstream os;
-    os << "the scenario overrides the model's " << key << ": " << v["model"].dump() << " in the model, "
-       << v["flown"].dump() << " flown";
-    lines.push_back(os.str());
+    os << "the scenario overrides the model's " << key << ": " << v["model"].dump()
+       << " in the model, " << v["flown"].dump() << " flown";
+    notes.push_back(os.str());
   }
-  return lines;
+  return notes;
 }
 
 AirframeReport CheckAirframe(const Scenario& s) {

@@ -122,6 +122,9 @@ struct AirframeReport {
   // One line per warning (the airframe's, then the flight's) and override, for the run summary;
   // the first WarningCount() lines are the warnings.
   std::vector<std::string> Lines() const;
+  // The notes of the overridden model values: "the scenario overrides the model's mass: 1.5 in
+  // the model, 3 flown" (the lines after the warnings).
+  std::vector<std::string> OverrideNotes() const;
   std::size_t WarningCount() const { return warnings.size() + flight_warnings.size(); }
 };
 // "" unless a built-in law with sign() in some loop (bsmc, smc) flies at control_rate: stage on

@@ -5,6 +5,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -136,6 +137,31 @@ void AppendCrash(SafeText* text, int sig) {
 void RemoveTreeSafe(const char* path) {
   if (path == nullptr || path[0] == '\0') return;
   RemoveAt(AT_FDCWD, path, 0);
+}
+
+void WriteAllFd(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+void InstallCrashHandlers(void (*handler)(int)) {
+  static char alt_stack[64 * 1024];  // one per process: the main thread's (a fork's copy its own)
+  stack_t ss;
+  std::memset(&ss, 0, sizeof ss);
+  ss.ss_sp = alt_stack;
+  ss.ss_size = sizeof alt_stack;
+  ::sigaltstack(&ss, nullptr);
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = handler;
+  sigfillset(&sa.sa_mask);
+  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
+  for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::sigaction(sig, &sa, nullptr);
 }
 
 }  // namespace quadsim

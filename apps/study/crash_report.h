@@ -35,6 +35,15 @@ class SafeText {
 // internal error)".
 void AppendCrash(SafeText* text, int sig);
 
+// write(2) of all of p[0, n) to fd, EINTR retried (async-signal-safe; best effort).
+void WriteAllFd(int fd, const char* p, std::size_t n);
+
+// Installs `handler` for SIGSEGV, SIGBUS, SIGABRT, SIGFPE and SIGILL on an alternate signal stack
+// of the calling thread (a stack overflow in a law still gets its report), every signal blocked
+// while it runs and the default action restored on entry (SA_RESETHAND: a crash inside the
+// handler ends the process). Used by the command line's guard and by a study's forked flight.
+void InstallCrashHandlers(void (*handler)(int));
+
 // Removes `path` and everything under it with unlinkat/openat/getdents64 only (no allocation,
 // async-signal-safe); symbolic links are removed, not followed. Best effort.
 void RemoveTreeSafe(const char* path);

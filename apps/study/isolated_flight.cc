@@ -8,7 +8,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -90,16 +89,6 @@ class Reader {
 
 int g_report_fd = -1;  // the pipe to the parent, for the crash handler
 
-void WriteAll(int fd, const char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-}
-
 // What the child sends is one frame: its length (8 bytes) and the message, whose first byte
 // says what it is: 'R' a Flight (EncodeFlight), 'S' a ScenarioError's text, 'E' another
 // exception's, 'C' a crash (the flight time, 8 bytes, then the text). The parent reads the
@@ -107,8 +96,8 @@ void WriteAll(int fd, const char* p, std::size_t n) {
 // write end open as long as it lives.
 void WriteFrame(int fd, const char* message, std::size_t n) {
   const std::uint64_t len = n;
-  WriteAll(fd, reinterpret_cast<const char*>(&len), sizeof len);
-  WriteAll(fd, message, n);
+  WriteAllFd(fd, reinterpret_cast<const char*>(&len), sizeof len);
+  WriteAllFd(fd, message, n);
 }
 
 // A crash in the child: a 'C' frame to the parent, then the child ends (the parent reports
@@ -134,16 +123,7 @@ void OnChildCrash(int sig) {
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGPIPE, &sa, nullptr);
-  static char alt_stack[64 * 1024];
-  stack_t ss;
-  std::memset(&ss, 0, sizeof ss);
-  ss.ss_sp = alt_stack;
-  ss.ss_size = sizeof alt_stack;
-  ::sigaltstack(&ss, nullptr);
-  sa.sa_handler = OnChildCrash;
-  sigfillset(&sa.sa_mask);
-  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
-  for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::sigaction(sig, &sa, nullptr);
+  InstallCrashHandlers(OnChildCrash);
   sigset_t none;
   sigemptyset(&none);
   ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
@@ -151,6 +131,16 @@ void OnChildCrash(int sig) {
   FlyOptions child = o;
   child.isolation = FlyOptions::Isolation::kNone;
   child.cancel = nullptr;
+  // a call into the library that never returns: an 'E' frame naming it, and the child ends
+  const std::string library = s.law ? s.law->path() : std::string();
+  LawCallWatchdog watchdog(s.law ? o.time_limit : 0.0, ThisThreadLawCall(),
+                           [&](const char* function, double t) {
+                             const std::string e =
+                                 "E" + LawCallTimeLimitText(library, function, t, o.time_limit) +
+                                 "; stopped";
+                             WriteFrame(fd, e.data(), e.size());
+                             ::_exit(1);
+                           });
   std::string out;
   try {
     out = "R" + EncodeFlight(Fly(s, child));
@@ -254,19 +244,13 @@ Flight FlyIsolated(const Scenario& s, const FlyOptions& o) {
     RunChild(fds[1], s, o);
   }
   ::close(fds[1]);
-  // read until the child closes its end; stop it at the time limit or on a cancel
-  const auto t0 = std::chrono::steady_clock::now();
+  // read until the child closes its end (a stalled law call ends the child itself:
+  // LawCallWatchdog in RunChild); stop it on a cancel
   std::string bytes;
-  bool killed_for_time = false, cancelled = false, exited = false;
+  bool cancelled = false, exited = false;
   int status = 0;
   char buf[65536];
   for (;;) {
-    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-                              .count();
-    if (o.time_limit > 0 && waited > o.time_limit) {
-      killed_for_time = true;
-      break;
-    }
     if (o.cancel != nullptr && o.cancel->load()) {
       cancelled = true;
       break;
@@ -295,7 +279,7 @@ Flight FlyIsolated(const Scenario& s, const FlyOptions& o) {
     if (n <= 0) break;
     bytes.append(buf, static_cast<std::size_t>(n));
   }
-  if (killed_for_time || cancelled) ::kill(pid, SIGKILL);
+  if (cancelled) ::kill(pid, SIGKILL);
   ::close(fds[0]);
   while (!exited && ::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
@@ -308,12 +292,6 @@ Flight FlyIsolated(const Scenario& s, const FlyOptions& o) {
     } else {
       bytes.clear();  // incomplete: as if nothing came
     }
-  }
-  if (killed_for_time) {
-    char limit[32];
-    std::snprintf(limit, sizeof limit, "%g", o.time_limit);
-    return Failed(s, Label(s) + ": the flight was not over after its time limit of " + limit +
-                         " s wall (--time-limit); stopped");
   }
   if (cancelled) return Failed(s, "cancelled");
   if (!bytes.empty() && bytes[0] == 'R' && WIFEXITED(status) && WEXITSTATUS(status) == 0) {

@@ -373,7 +373,8 @@ std::vector<std::size_t> DistinctReferences(const std::vector<OverlayCurve>& cur
     if (a.rows() != b.rows()) return false;
     for (const std::string& name : columns) {
       const int ca = a.Index(name), cb = b.Index(name);
-      if (ca < 0 || cb < 0) return ca == cb;
+      if ((ca < 0) != (cb < 0)) return false;  // a column one trace has and the other not
+      if (ca < 0) continue;                     // in neither: nothing to compare
       for (std::size_t r = 0; r < a.rows(); ++r) {
         if (a.At(r, ca) != b.At(r, cb)) return false;
       }
@@ -508,6 +509,18 @@ std::string CsvField(const std::string& s) {
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
+}
+
+std::string LawCallTimeLimitText(const std::string& library, const char* function, double t,
+                                 double limit) {
+  char text[160];
+  int n = std::snprintf(text, sizeof text, " did not return within its time limit of %g s wall "
+                        "(--time-limit)", limit);
+  if (std::isfinite(t) && t >= 0.0 && n > 0 && n < static_cast<int>(sizeof text)) {
+    std::snprintf(text + n, sizeof text - n, ", at t = %.10g s", t);
+  }
+  return "control law library '" + library + "': " +
+         (function != nullptr ? std::string(function) : std::string("a call")) + text;
 }
 
 }  // namespace quadsim

@@ -44,6 +44,15 @@ bool ParseStudyPlant(const std::string& text, StudyPlant* plant);
 // Columns of Flight::trace, in this order (docs/contracts.md names).
 const std::vector<std::string>& TraceColumns();
 
+// The time limit of one call into a control-law library (--time-limit, docs/own-law.md): a call
+// that has not returned after this many seconds of wall time stops its flight. Time outside the
+// library's calls (the plant, video, files) does not count.
+constexpr double kDefaultLawCallTimeLimit = 600.0;
+// "control law library 'L': quadsim_law_compute did not return within its time limit of 1 s
+// wall (--time-limit), at t = 0.05 s" (t < 0 or NaN: no time).
+std::string LawCallTimeLimitText(const std::string& library, const char* function, double t,
+                                 double limit);
+
 struct FlyOptions {
   StudyPlant plant = StudyPlant::kMujoco;
   // > 0: keep a trace with a row every trace_dt seconds (rounded to whole steps; trace_dt <= dt
@@ -62,8 +71,9 @@ struct FlyOptions {
   // laws: no thread of the parent then holds a lock a child needs).
   enum class Isolation { kNone, kLibraryLaws, kAll };
   Isolation isolation = Isolation::kLibraryLaws;
-  // s of wall time an isolated flight may take (0: none); then it ends with status error.
-  double time_limit = 600.0;
+  // s of wall time one call into a control-law library may take before the flight is stopped
+  // (0: none; LawCallWatchdog): an isolated flight then ends with status error.
+  double time_limit = kDefaultLawCallTimeLimit;
 };
 
 struct Flight {

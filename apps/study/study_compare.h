@@ -15,7 +15,7 @@ namespace quadsim {
 struct CompareSpec {
   // s of wall time one flight of a control-law library may take (0: none; FlyOptions; set by
   // the command line's --time-limit)
-  double time_limit = 600.0;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::string scenario;          // base scenario file (default: apps/scenarios/circle.yaml)
   StudyPlant plant = StudyPlant::kMujoco;
   std::string actuation;         // "" = the scenario's

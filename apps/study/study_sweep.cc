@@ -1,7 +1,6 @@
 #include "apps/study/study_sweep.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -589,27 +588,12 @@ std::vector<SweepRun> ExpandGrid(const SweepSpec& spec, int threads) {
     while (a >= 0 && ++idx[a] == static_cast<int>(spec.axes[a].values.size())) idx[a--] = 0;
     if (a < 0) break;
   }
-  // Every point read before any flies, in parallel (~0.5 ms each): errors kept by index, the
-  // first in grid order rethrown, on any thread count (points after a known error are skipped).
-  {
-    const int n = static_cast<int>(runs.size());
-    std::vector<std::exception_ptr> errors(runs.size());
-    std::atomic<int> first_error{n};
-    ParallelFor(n, threads, [&](int i) {
-      if (i > first_error.load()) return;
-      try {
-        SweepRun& r = runs[i];
-        r.scenario = ParsePoint(spec, point_overrides[i], r.label, r.value_index, r.draws);
-      } catch (const ScenarioError&) {
-        errors[i] = std::current_exception();
-        for (int cur = first_error.load(); i < cur && !first_error.compare_exchange_weak(cur, i);) {
-        }
-      }
-    });
-    for (const std::exception_ptr& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-  }
+  // Every point read before any flies, in parallel (~0.5 ms each): the error reported is the
+  // first in grid order, on any thread count (ParallelFor rethrows the lowest index's).
+  ParallelFor(static_cast<int>(runs.size()), threads, [&](int i) {
+    SweepRun& r = runs[i];
+    r.scenario = ParsePoint(spec, point_overrides[i], r.label, r.value_index, r.draws);
+  });
   // Then validated, in parallel, each distinct model once (a MuJoCo model copy per point
   // otherwise); the error is again the first in grid order.
   std::vector<const Scenario*> scenarios;
@@ -945,11 +929,14 @@ std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSp
       if (!groups.count(g)) order.push_back(g);
       groups[g].push_back(&r);
     }
-    int written = 0;
     const std::string what = overlay >= 0 ? spec.axes[overlay].name : std::string("run");
     const std::string base = fs::path(spec.base_file).stem().string();
+    // the first max_groups groups, exactly those whose runs kept a trace (DrawnRuns); a group
+    // without a drawable curve (every flight failed before its second row) draws nothing
+    if (static_cast<int>(order.size()) > spec.max_figure_groups) {
+      order.resize(static_cast<std::size_t>(spec.max_figure_groups));
+    }
     for (const std::string& g : order) {
-      if (written >= spec.max_figure_groups) break;
       std::vector<OverlayCurve> curves;
       for (const SweepRun* r : groups[g]) {
         if (r->flight.trace.rows() < 2) continue;
@@ -969,7 +956,6 @@ std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSp
       const std::string p3 = (fs::path(dir) / (stem + "_path3d.png")).string();
       WritePath3dFigure(p3, "3D path, " + title, curves);
       files.insert(files.end(), {pos, att, p3});
-      ++written;
     }
   }
   return files;

@@ -59,7 +59,7 @@ struct EnvelopeSpec {
 struct SweepSpec {
   // s of wall time one flight of a control-law library may take (0: none; FlyOptions; set by
   // the command line's --time-limit)
-  double time_limit = 600.0;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::string file;                     // the SWEEP.yaml
   std::string base_file;                // the base scenario
   std::string base_text;                // its text, read once; every grid point parses it

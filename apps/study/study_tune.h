@@ -45,7 +45,7 @@ struct TuneScenario {
 struct TuneSpec {
   // s of wall time one flight of a control-law library may take (0: none; FlyOptions; set by
   // the command line's --time-limit)
-  double time_limit = 600.0;
+  double time_limit = kDefaultLawCallTimeLimit;
   std::string file;              // the TUNE.yaml (for messages and the gains file header)
   ControlLaw law = ControlLaw::kBsmc;
   Gains start;                   // starting gains: untuned settings and the reference point

@@ -38,6 +38,7 @@ class InCall {
     site_->t.store(t, std::memory_order_relaxed);
     site_->function.store(function, std::memory_order_relaxed);
     site_->library.store(lib.path().c_str(), std::memory_order_relaxed);
+    site_->calls.fetch_add(1, std::memory_order_relaxed);
   }
   ~InCall() { site_->library.store(nullptr, std::memory_order_relaxed); }
   InCall(const InCall&) = delete;
@@ -196,6 +197,41 @@ class PluginController : public Controller {
 LawCallSite* ThisThreadLawCall() {
   static thread_local LawCallSite site;
   return &site;
+}
+
+LawCallWatchdog::LawCallWatchdog(double limit, const LawCallSite* site, OnStall on_stall)
+    : limit_(limit), site_(site), on_stall_(std::move(on_stall)) {
+  if (limit_ > 0 && site_ != nullptr) thread_ = std::thread([this] { Watch(); });
+}
+
+LawCallWatchdog::~LawCallWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void LawCallWatchdog::Watch() {
+  using Clock = std::chrono::steady_clock;
+  const auto poll = std::chrono::duration<double>(std::min(std::max(limit_ / 8.0, 1e-3), 1.0));
+  std::uint64_t seen = site_->calls.load(std::memory_order_relaxed);
+  auto since = Clock::now();  // when the call `seen` was first observed in progress
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!cv_.wait_for(lock, poll, [this] { return done_; })) {
+    const std::uint64_t calls = site_->calls.load(std::memory_order_relaxed);
+    if (calls != seen || site_->library.load(std::memory_order_relaxed) == nullptr) {
+      seen = calls;  // another call, or none in progress: the clock starts again
+      since = Clock::now();
+      continue;
+    }
+    if (std::chrono::duration<double>(Clock::now() - since).count() >= limit_) {
+      on_stall_(site_->function.load(std::memory_order_relaxed),
+                site_->t.load(std::memory_order_relaxed));
+      return;
+    }
+  }
 }
 
 quadsim_law_vehicle LawVehicle(const Airframe& a) {

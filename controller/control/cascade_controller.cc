@@ -4,23 +4,13 @@
 #include <cmath>
 #include <cstring>
 
+#include "controller/vehicle/angles.h"
+
 namespace quadsim {
 namespace {
 
 constexpr double kMinTilt = 1e-6;    // u_z below this: (4.52) divides by ~0
 constexpr double kMinThrust = 1e-9;  // N, |T| below this: U_x, U_y undefined
-
-double WrapAngle(double a) {
-  // to (-pi, pi]. fmod(b, 2 pi) is b itself for 0 <= b < 2 pi (fmod is exact), so the usual
-  // case needs no libm call (the law and the metrics wrap at every stage or sample); the
-  // result is bit for bit the general path's.
-  const double two_pi = 2.0 * M_PI;
-  const double b = a + M_PI;
-  if (b >= 0.0 && b < two_pi) return b - M_PI;
-  a = std::fmod(b, two_pi);
-  if (a < 0.0) a += two_pi;
-  return a - M_PI;
-}
 
 bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;

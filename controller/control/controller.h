@@ -43,7 +43,8 @@ class Controller {
   virtual void CommitStep(double t, const State& x, const Reference& r,
                           const Eigen::Vector4d& omega) = 0;
   // True (and *reason, naming the law) once the law failed in a way that must end the flight
-  // with status "error", e.g. a loaded library returned a non-finite command. Reset clears it.
+  // with status "diverged" (the engine's rule, controller/sim/flight.h), e.g. a loaded library
+  // or a Python law returned a non-finite command or threw. Reset clears it.
   virtual bool Fault(std::string* /*reason*/) const { return false; }
 };
 

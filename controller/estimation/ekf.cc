@@ -8,12 +8,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 Eigen::Vector3d Floor(const Eigen::Vector3d& s) { return s.cwiseMax(kEkfMinSigma); }
 
 double ChiSquareCdf(int dof, double x) {

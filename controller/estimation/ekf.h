@@ -12,7 +12,7 @@
 //   F = I + [dp/dv = T I, dp/dtheta = -T^2/2 R_h [f]x E_h^T, dp/db_a = -T^2/2 R_h,
 //            dv/dtheta = -T R_h [f]x E_h^T, dv/db_a = -T R_h, dtheta/dtheta = E^T - I,
 //            dtheta/db_g = -T I],
-//   P = F P F^T + G diag(s_a^2) G^T + T diag(s_g^2) + T diag(walks^2)   (G: dp -T^2/2 R_h,
+//   P = F P F^T + G diag(s_a^2) G^T + T^2 diag(s_g^2) + T diag(walks^2)   (G: dp -T^2/2 R_h,
 //       dv -T R_h), with s_a, s_g the per-sample noise of the accelerometer and gyroscope
 //       (the sensors' own `noise`) and the walks their `random_walk` densities.
 // Updates, each at its time of validity (below): innovation r, Jacobian H, noise Rm = the

@@ -14,12 +14,6 @@ constexpr double kTwoPi = 2 * kPi;
 // disjoint from the measured-state channels' 0 .. 7.
 constexpr std::uint64_t kStreamBase = 64;
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 bool Multiple(long long steps, long long period) { return steps % period == 0; }
 
 }  // namespace
@@ -62,8 +56,11 @@ bool RawRig(const std::string& name, RawSensorConfig* out) {
   //   sigma = density * sqrt(rate / 2) = 38.4 mm/s^2 per sample; bias random walk and power-on
   //   bias sigma the PX4 SITL / RotorS Gazebo IMU plugin's defaults (0.006 m/s^2/sqrt(s),
   //   20 mg); the simulated unit is calibrated (bias 0).
-  // - gyroscope: the mocap_imu preset's (0.014 deg/s/sqrt(Hz): 5.46 mrad/s per sample; walk
-  //   3.88e-5 rad/s/sqrt(s)); power-on bias sigma 0.5 deg/s (the Gazebo plugin's).
+  // - gyroscope: the mocap_imu preset's rates channel, read from it (0.014 deg/s/sqrt(Hz):
+  //   5.46 mrad/s per sample at 1 kHz; walk 3.88e-5 rad/s/sqrt(s)); power-on bias sigma
+  //   0.5 deg/s (the Gazebo plugin's).
+  SensorConfig mocap_imu;
+  SensorPreset("mocap_imu", &mocap_imu);
   const double imu_rate = 1000.0, g0 = 9.81;
   RawChannel& accel = c.channel[kRawAccel];
   accel.enabled = true;
@@ -73,20 +70,16 @@ bool RawRig(const std::string& name, RawSensorConfig* out) {
   accel.bias_sigma.setConstant(20e-3 * 9.8);
   RawChannel& gyro = c.channel[kRawGyro];
   gyro.enabled = true;
-  gyro.sensor.rate = imu_rate;
-  gyro.sensor.noise.setConstant(0.014 * kPi / 180 * std::sqrt(imu_rate / 2));
-  gyro.sensor.random_walk.setConstant(2.0 * 4.0 / 3600.0 * kPi / 180);
+  gyro.sensor = mocap_imu.channel[kSensorRates];
   gyro.bias_sigma.setConstant(0.5 * kPi / 180);
   if (name == "pose_imu") {
-    // Motion-capture pose at 100 Hz, 5 ms: the noise of the mocap_imu preset (RotorPy's
-    // MotionCapture densities, 3.54 mm and 3.54 mrad per sample), no velocity output.
-    const double mocap_rate = 100.0;
-    for (int ch : {kRawMocapPosition, kRawMocapAttitude}) {
-      c.channel[ch].enabled = true;
-      c.channel[ch].sensor.rate = mocap_rate;
-      c.channel[ch].sensor.latency = 0.005;
-      c.channel[ch].sensor.noise.setConstant(0.0005 * std::sqrt(mocap_rate / 2));
-    }
+    // Motion-capture pose: the mocap_imu preset's position and attitude channels, read from it
+    // (100 Hz, 5 ms, RotorPy's MotionCapture densities: 3.54 mm and 3.54 mrad per sample), no
+    // velocity output.
+    c.channel[kRawMocapPosition].enabled = true;
+    c.channel[kRawMocapPosition].sensor = mocap_imu.channel[kSensorPosition];
+    c.channel[kRawMocapAttitude].enabled = true;
+    c.channel[kRawMocapAttitude].sensor = mocap_imu.channel[kSensorAttitude];
   } else if (name == "gnss_imu") {
     // GNSS (u-blox M8/M9 class) at 10 Hz with 100 ms latency: white noise per sample 0.5 m
     // horizontal (PX4 EKF2_GPS_P_NOISE's default), 1.0 m vertical (assumed twice), velocity

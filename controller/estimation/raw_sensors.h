@@ -138,6 +138,12 @@ class RawSensors {
   long long last_k_ = -1;
 };
 
+// [v]x, the cross-product matrix: Skew(a) b = a x b.
+inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
 // Rotation-vector maps (rad) and the heading of R_WB (psi = atan2(R10, R00)).
 Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& v);
 Eigen::Vector3d LogSo3(const Eigen::Matrix3d& r);

@@ -375,15 +375,16 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
       } else if (plant->battery() != nullptr && plant->battery()->Depleted(&plant_reason)) {
         plant_status = FlightStatus::kBatteryDepleted;  // the supply at t, below its cutoff
         plant_time = sample.t;
-      } else if (!std::isnan(invalid_since) &&
-                 (sample.t - invalid_since >= mc.invalid_time - 0.5 * spec.dt ||
-                  (k == n_steps && !ever_valid))) {
+      } else if (const bool invalid_too_long =
+                     !std::isnan(invalid_since) &&
+                     sample.t - invalid_since >= mc.invalid_time - 0.5 * spec.dt;
+                 invalid_too_long || (k == n_steps && !ever_valid)) {
         // no law is flying it: the command is the controller's fallback (docs/control.md)
         plant_status = FlightStatus::kDiverged;
         plant_time = sample.t;
         std::ostringstream os;
         os.precision(10);
-        if (ever_valid || sample.t - invalid_since >= mc.invalid_time - 0.5 * spec.dt) {
+        if (invalid_too_long) {
           os << "the controller's output was invalid at every sample for " << mc.invalid_time
              << " s (since t = " << invalid_since << " s)";
         } else {

@@ -3,20 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/vehicle/angles.h"
+
 namespace quadsim {
 namespace {
-
-double Wrap(double a) {
-  // to (-pi, pi]. fmod(b, 2 pi) is b itself for 0 <= b < 2 pi (fmod is exact), so the usual
-  // case needs no libm call (the law and the metrics wrap at every stage or sample); the
-  // result is bit for bit the general path's.
-  const double two_pi = 2.0 * M_PI;
-  const double b = a + M_PI;
-  if (b >= 0.0 && b < two_pi) return b - M_PI;
-  a = std::fmod(b, two_pi);
-  if (a < 0.0) a += two_pi;
-  return a - M_PI;
-}
 
 // Channel values (actual, reference) of a sample.
 void ChannelValues(const State& x, const FlightLog& log, std::array<double, kNumChannels>* y,
@@ -115,7 +105,7 @@ void MetricsAccumulator::AddSample(double t, const State& x, const Eigen::Vector
   ChannelValues(x, log, &y, &r);
   std::array<double, kNumChannels> e{};
   for (int i = 0; i < kNumChannels; ++i) e[i] = y[i] - r[i];
-  e[5] = Wrap(e[5]);
+  e[5] = WrapAngle(e[5]);
   const Eigen::Vector4d u(log.thrust, log.torque.x(), log.torque.y(), log.torque.z());
   const double s_max = config_.omega_max * config_.omega_max;
   Eigen::Vector4d sat;

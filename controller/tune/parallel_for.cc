@@ -24,23 +24,25 @@ void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
   if (n <= 0) return;
   threads = ThreadsFor(n, threads);
   std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
+  // The lowest index thrown so far (n: none). Only the jobs after it are skipped: every lower
+  // job was handed out before it and still runs, so the exception rethrown is the lowest of all
+  // the jobs that throw, whatever the timing and the thread count.
+  std::atomic<int> first_failed{n};
   std::mutex mu;
-  int error_index = n;
   std::exception_ptr error;
   auto worker = [&] {
     for (;;) {
       const int i = next.fetch_add(1);
-      if (i >= n || failed.load()) return;
+      if (i >= n) return;
+      if (i > first_failed.load()) continue;
       try {
         fn(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
-        if (i < error_index) {
-          error_index = i;
+        if (i < first_failed.load()) {
+          first_failed = i;
           error = std::current_exception();
         }
-        failed = true;
       }
     }
   };

@@ -20,8 +20,9 @@ int ThreadsFor(int n, int threads);
 // Calls fn(i) for every i in [0, n) on ThreadsFor(n, threads) threads. When the system refuses
 // to start a thread, the threads already started (at least the calling one) do all the jobs.
 // Jobs are handed out in index order; fn must write its result into slot i of a pre-sized
-// container and not depend on other jobs. If a job throws, the remaining jobs are skipped and
-// the first exception (lowest index among those thrown) is rethrown after all threads joined.
+// container and not depend on other jobs. If a job throws, the jobs after it are skipped, and
+// after all threads joined the exception of the lowest index that throws is rethrown (the same
+// one on any thread count: every job before a thrown one still runs).
 void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 
 }  // namespace quadsim

@@ -202,7 +202,8 @@ TEST(BatteryScenario, TheBatteryIsRebuiltFromItsOwnLog) {
     std::string name;
     for (std::size_t i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
   }
-  for (const char* c : {"t", "u1", "u4", "w1", "w4", "soc", "battery_v", "battery_i"}) {
+  for (const char* c : {"t", "u1", "u2", "u3", "u4", "w1", "w2", "w3", "w4", "soc", "battery_v",
+                        "battery_i"}) {
     ASSERT_TRUE(col.count(c)) << c;
   }
   std::vector<std::vector<double>> rows;

@@ -330,6 +330,17 @@ TEST(Cli, AUsersFileInTheOutputFolderIsNeverReplaced) {
   r = Quadsim(run);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/metrics.json"));
+  // timeseries.csv and metrics.json are refused before the flight (the run writes them in any
+  // case); a user's file under another output's name (a figure) when the run is committed
+  const std::string other = tmp.Path("o2");
+  fs::create_directories(other);
+  std::ofstream(other + "/position.png") << "mine\n";
+  r = Quadsim("run " + Q(kSetpoint) + " --no-video -q --set duration=0.2 --out " + Q(other));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(other + "/position.png: exists and was not written"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(ReadFile(other + "/position.png"), "mine\n");
+  for (const auto& f : Listing(other)) EXPECT_EQ(f, "position.png");
 }
 
 // The staging folder of a run whose process no longer exists (killed with SIGKILL) is removed

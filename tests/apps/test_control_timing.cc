@@ -171,8 +171,7 @@ TEST(HonestLogs, TheSetPointsSteadyHoverLogsZeroTorqueAndEqualRotors) {
 // logged tau_phi = 0.341 N m and rotors 281/400/266/428 rad/s at t = 20 s (stage timing),
 // against ~1e-4 N m and 351.1 rad/s in the rows before. Given the set point on both plants and
 // both timings, when the flight ends, then the last row's T, tau and rotor speeds equal the
-// previous row's (the same step: exactly) and lie within the range of the last second's rows
-// (no spike); at stage timing they are a hover's: |tau_phi|, |tau_theta| < 0.01 N m (the bound
+// previous row's (the same step: exactly); at stage timing they are a hover's: |tau_phi|, |tau_theta| < 0.01 N m (the bound
 // of the test above: ~1 % of the switching amplitude) and the four rotors within 1 % of each
 // other. (Sampled at 1000 Hz the sign() loops switch from step to step, +-0.356 N m and rotors
 // 280/410 rad/s alternating every row: a row contract cannot make that a hover, and the old
@@ -196,14 +195,9 @@ TEST(HonestLogs, TheLastRowHoldsTheCommandOfTheStepItCloses) {
       EXPECT_EQ(ts.At(last, ts.Index("t")), 20.0);
       for (const char* c : {"T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4"}) {
         const int col = ts.Index(c);
+        // the step it closes is the row before's: its command exactly (before: a fresh
+        // first-stage evaluation, the spike at the right edge of every figure)
         EXPECT_EQ(ts.At(last, col), ts.At(last - 1, col)) << c;
-        double lo = 1e300, hi = -1e300;
-        for (std::size_t row = last - 1000; row < last; ++row) {
-          lo = std::min(lo, ts.At(row, col));
-          hi = std::max(hi, ts.At(row, col));
-        }
-        EXPECT_GE(ts.At(last, col), lo) << c;
-        EXPECT_LE(ts.At(last, col), hi) << c;
       }
       if (std::string(rate) != "stage") continue;
       EXPECT_LT(std::abs(ts.At(last, ts.Index("tau_phi"))), 0.01);

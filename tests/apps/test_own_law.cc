@@ -5,6 +5,7 @@
 // library and the symbol or key, or, failing mid-flight, ends the flight as a result; tune,
 // sweep and compare take a loaded law.
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -205,44 +206,37 @@ TEST_P(BadLibrary, IsRefusedWithExit2) {
 INSTANTIATE_TEST_SUITE_P(Cases, BadLibrary, ::testing::ValuesIn(BadCases()),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// A non-finite command mid-flight is a result: the flight ends "diverged" at that time, the
-// reason naming the library and the symbol, and the outputs are written (exit 0).
-TEST(OwnLaw, NonFiniteCommandMidFlightEndsTheFlight) {
+// `quadsim run` of a 1 s flight of the bad law `kind` (it fails mid-flight) ends "diverged" with
+// the outputs written (exit 0): the step starting at 0.049 s reaches t = 0.05 s at its last RK4
+// stage, it is the step whose command failed, and the status time is its start. The reason
+// names the library and contains `why`.
+void ExpectDivergedMidFlight(const std::string& kind, const std::string& why) {
   TempDir tmp("quadsim_own_law");
-  tmp.Write("nan.yaml", "duration: 1\ncontroller: {plugin: '" + Bad("nan_later") +
+  tmp.Write("law.yaml", "duration: 1\ncontroller: {plugin: '" + Bad(kind) +
                             "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
-  const Result r = Quadsim("run nan.yaml --quiet --out out", tmp.path());
+  const Result r = Quadsim("run law.yaml --quiet --out out", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(tmp.Path("out/metrics.json"));
   const nlohmann::json m = nlohmann::json::parse(in);
   EXPECT_EQ(m["status"], "diverged");
-  // the step starting at 0.049 s reaches t = 0.05 s at its last RK4 stage: it is the step
-  // whose command failed, and the status time is its start
   EXPECT_NEAR(m["status_time"].get<double>(), 0.049, 1e-9);
   const std::string reason = m["status_reason"];
-  EXPECT_NE(reason.find("libbad_law_nan_later.so"), std::string::npos) << reason;
-  EXPECT_NE(reason.find("quadsim_law_compute"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("libbad_law_" + kind + ".so"), std::string::npos) << reason;
+  EXPECT_NE(reason.find(why), std::string::npos) << reason;
   EXPECT_EQ(m["controller"], "bad");
 }
 
-// A C++ exception out of compute is caught at the ABI boundary: the flight ends "diverged" at
-// the step whose stage threw, the reason naming the library, the function and the message
-// (before: the exception reached main, exit 1 "internal error", nothing written).
+// A non-finite command mid-flight is a result, the reason naming the symbol.
+TEST(OwnLaw, NonFiniteCommandMidFlightEndsTheFlight) {
+  ExpectDivergedMidFlight("nan_later", "quadsim_law_compute returned a non-finite");
+}
+
+// A C++ exception out of compute is caught at the ABI boundary, the reason naming the function
+// and the message (before: the exception reached main, exit 1 "internal error", nothing
+// written).
 TEST(OwnLaw, ExceptionFromComputeMidFlightEndsTheFlightDiverged) {
-  TempDir tmp("quadsim_own_law");
-  tmp.Write("throw.yaml", "duration: 1\ncontroller: {plugin: '" + Bad("throw") +
-                              "'}\nvideo: {enabled: false}\nfigures: {enabled: false}\n");
-  const Result r = Quadsim("run throw.yaml --quiet --out out", tmp.path());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::ifstream in(tmp.Path("out/metrics.json"));
-  const nlohmann::json m = nlohmann::json::parse(in);
-  EXPECT_EQ(m["status"], "diverged");
-  EXPECT_NEAR(m["status_time"].get<double>(), 0.049, 1e-9);  // as the NaN case above
-  const std::string reason = m["status_reason"];
-  EXPECT_NE(reason.find("libbad_law_throw.so"), std::string::npos) << reason;
-  EXPECT_NE(reason.find("quadsim_law_compute threw a C++ exception: matrix not invertible"),
-            std::string::npos)
-      << reason;
+  ExpectDivergedMidFlight("throw",
+                          "quadsim_law_compute threw a C++ exception: matrix not invertible");
 }
 
 // ---- a law that crashes or never returns (it runs inside the process)
@@ -263,6 +257,7 @@ std::string ReadText(const std::string& path) {
 struct CrashCase {
   const char* kind;
   const char* signal;  // as the message names it
+  int signo;
 };
 
 class CrashingLaw : public ::testing::TestWithParam<CrashCase> {};
@@ -275,7 +270,8 @@ TEST_P(CrashingLaw, RunSaysWhichLibraryCallAndTimeAndRemovesItsStaging) {
   BadScenario(tmp, GetParam().kind);
   const Result r =
       Quadsim("run " + std::string(GetParam().kind) + ".yaml --quiet --out out", tmp.path());
-  EXPECT_NE(r.exit_code, 0) << r.output;
+  // the process ends by the signal (the shell's status 128 + it), after its report
+  EXPECT_EQ(r.exit_code, 128 + GetParam().signo) << r.output;
   // the law's stages reach t = 0.05 s at the last RK4 stage of the step from 0.049 s
   EXPECT_NE(r.output.find("quadsim: control law library '" + Bad(GetParam().kind) +
                           "' crashed (" + GetParam().signal +
@@ -314,22 +310,21 @@ TEST_P(CrashingLaw, CostsASweepOnlyItsFlight) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, CrashingLaw,
-                         ::testing::Values(CrashCase{"segv", "SIGSEGV, segmentation fault"},
-                                           CrashCase{"abort", "SIGABRT, abort"}),
+                         ::testing::Values(CrashCase{"segv", "SIGSEGV, segmentation fault", SIGSEGV},
+                                           CrashCase{"abort", "SIGABRT, abort", SIGABRT}),
                          [](const auto& info) { return std::string(info.param.kind); });
 
-// A compute that never returns: `run` stops at the flight's time limit naming the library and
-// where it is stuck (exit 1, staging removed); a sweep's flight ends "error" at it and the
-// others fly on.
+// A compute that never returns: `run` stops at the call's time limit naming the library, the
+// call and the flight time it is stuck at (exit 1, staging removed); a sweep's flight ends
+// "error" at it and the others fly on.
 TEST(OwnLaw, ACallThatNeverReturnsIsStoppedByTheTimeLimit) {
   TempDir tmp("quadsim_own_law");
   BadScenario(tmp, "hang");
   Result r = Quadsim("run hang.yaml --quiet --time-limit 1 --out out", tmp.path());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("control law library '" + Bad("hang") +
-                          "': the flight was not over after its time limit of 1 s wall "
-                          "(--time-limit), stuck in quadsim_law_compute at t = 0.05 s; partial "
-                          "outputs removed"),
+                          "': quadsim_law_compute did not return within its time limit of 1 s "
+                          "wall (--time-limit), at t = 0.05 s; partial outputs removed"),
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(tmp.Path("out")));
@@ -344,7 +339,7 @@ TEST(OwnLaw, ACallThatNeverReturnsIsStoppedByTheTimeLimit) {
   const std::string runs = ReadText(tmp.Path("sw/runs.csv"));
   EXPECT_NE(runs.find(",sta,"), std::string::npos) << runs;
   EXPECT_NE(runs.find(",ok,"), std::string::npos) << runs;
-  EXPECT_NE(runs.find("the flight was not over after its time limit of 1 s wall"),
+  EXPECT_NE(runs.find("quadsim_law_compute did not return within its time limit of 1 s wall"),
             std::string::npos)
       << runs;
 }

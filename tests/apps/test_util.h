@@ -71,10 +71,12 @@ inline Result Shell(const std::string& cmd) {
 
 // Runs `quadsim ARGS` in `cwd` (arguments already shell-quoted), stdout and stderr captured
 // together, no standard input, killed after 60 s so that a hang fails the test instead of
-// blocking the suite.
+// blocking the suite. No progress lines (QUADSIM_PROGRESS_EVERY far beyond the 60 s): off a
+// terminal one comes every 5 s of wall time, which a slow or sanitized build can reach, and a
+// test counting the lines said would then fail by the machine's speed.
 inline Result Quadsim(const std::string& args, const std::string& cwd = ".") {
-  return Shell("cd '" + cwd + "' && timeout -s KILL 60 '" + kBinary + "' " + args +
-               " 2>&1 </dev/null");
+  return Shell("cd '" + cwd + "' && QUADSIM_PROGRESS_EVERY=99999 timeout -s KILL 60 '" +
+               kBinary + "' " + args + " 2>&1 </dev/null");
 }
 
 // Single-quotes a path for the shell.

@@ -250,7 +250,7 @@ def test_a_python_law_returning_nan_ends_diverged_naming_the_law(scenarios):
     assert r.status == "diverged"
     reason = r.metrics["status_reason"]
     assert "Python law 'py_nan'" in reason and "non-finite" in reason, reason
-    assert 0.498 <= r.metrics["status_time"] <= 0.5
+    assert r.metrics["status_time"] == pytest.approx(0.499, abs=1e-9)  # that step's start
 
 
 def _wind_obs(env, seed, steps=300):
