@@ -99,6 +99,10 @@ int RunCompareCommand(CompareCliOptions o) {
     std::fprintf(stderr, "quadsim compare: key '--out': %s\n", EscapeControl(e.what()).c_str());
     out.reset();
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "%s\n", out->FailureLine(e.what()).c_str());
+    out.reset();
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadsim: internal error: %s\n", EscapeControl(e.what()).c_str());
     out.reset();  // nothing left behind: the staging folder goes, and the folder if it was new

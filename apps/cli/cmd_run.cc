@@ -214,8 +214,9 @@ int RunCommand(const RunCliOptions& o) {
     csv = std::make_unique<CsvStream>(csv_path, TimeSeriesColumnNames(TimeSeriesGroups(s)),
                                       /*background=*/true);
   } catch (const OutputError& e) {
+    const std::string line = out->FailureLine(e.what());
     cleanup();
-    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    std::fprintf(stderr, "%s\n", line.c_str());
     return kExitInternal;
   }
   std::unique_ptr<FigureTrace> trace;
@@ -250,8 +251,10 @@ int RunCommand(const RunCliOptions& o) {
   console.EndProgress();
   for (const std::string& w : r.warnings) console.Warning(s.name, "MuJoCo: " + w);
   if (r.status == FlightStatus::kError) {
+    const std::string line = r.output_error ? out->FailureLine(r.error)
+                                            : "quadsim: internal error: " + r.error;
     cleanup();
-    std::fprintf(stderr, "quadsim: internal error: %s\n", r.error.c_str());
+    std::fprintf(stderr, "%s\n", line.c_str());
     return kExitInternal;
   }
   // the summary says it on a terminal; elsewhere a flight that is not physical is a warning
@@ -288,6 +291,12 @@ int RunCommand(const RunCliOptions& o) {
     std::fprintf(stderr, "quadsim: %s: key '--out': %s\n", EscapeControl(o.scenario).c_str(),
                  EscapeControl(e.what()).c_str());
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    // an output that cannot be written (a full disk): the file and why; nothing is left
+    const std::string line = out->FailureLine(e.what());
+    cleanup();
+    std::fprintf(stderr, "%s\n", line.c_str());
+    return kExitInternal;
   } catch (const std::exception& e) {
     // No half-written output: the staging folder goes (the folder too if this run made it).
     cleanup();

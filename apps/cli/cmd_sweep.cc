@@ -167,6 +167,11 @@ int RunSweepCommand(const SweepCliOptions& o) {
                  EscapeControl(e.what()).c_str());
     cleanup();
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    console.EndProgress();
+    std::fprintf(stderr, "%s\n", out->FailureLine(e.what()).c_str());
+    cleanup();
+    return kExitInternal;
   } catch (const std::exception& e) {
     console.EndProgress();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());

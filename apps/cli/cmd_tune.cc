@@ -100,7 +100,7 @@ int RunTuneCommand(const TuneCliOptions& o) {
   try {
     result = RunTune(spec, threads, progress);
     console.EndProgress();
-    files = WriteTuneOutputs(dir, spec, result);
+    files = WriteTuneOutputs(dir, spec, result, out->dir());
     out->Commit();
     for (auto& f : files) f = out->Final(f);
   } catch (const ScenarioError& e) {
@@ -114,6 +114,11 @@ int RunTuneCommand(const TuneCliOptions& o) {
                  EscapeControl(e.what()).c_str());
     out.reset();
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    console.EndProgress();
+    std::fprintf(stderr, "%s\n", out->FailureLine(e.what()).c_str());
+    out.reset();
+    return kExitInternal;
   } catch (const std::exception& e) {
     console.EndProgress();
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());

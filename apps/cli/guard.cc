@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstring>
 
+#include "apps/io/write_error.h"
 #include "apps/study/crash_report.h"
 
 namespace quadsim {
@@ -26,7 +27,7 @@ Slot g_slots[kSlots];
 // remove the folders and print a second time while the watchdog's thread stops the process).
 std::atomic<bool> g_stopping{false};
 
-void WriteAll(const char* s, std::size_t n) { WriteAllFd(STDERR_FILENO, s, n); }
+void WriteAll(const char* s, std::size_t n) { (void)WriteAllBytes(STDERR_FILENO, s, n); }
 
 void RemoveGuarded() {
   for (Slot& s : g_slots) {

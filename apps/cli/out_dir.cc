@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "apps/cli/guard.h"
+#include "apps/io/input_error.h"
 #include "apps/io/outputs.h"
 
 namespace quadsim {
@@ -112,6 +113,17 @@ std::string StagedOutputDir::Final(const std::string& staged_path) const {
   return (fs::path(dir_) / staged_path.substr(stage_.size() + 1)).string();
 }
 
+std::string StagedOutputDir::FailureLine(const std::string& what) const {
+  std::string text = what;
+  const std::string staged = stage_ + "/";
+  const std::string final_dir = (fs::path(dir_) / "").string();
+  for (std::size_t at = text.find(staged); at != std::string::npos;
+       at = text.find(staged, at + final_dir.size())) {
+    text.replace(at, staged.size(), final_dir);
+  }
+  return "quadsim: " + EscapeControl(text) + "; partial outputs removed";
+}
+
 void StagedOutputDir::Commit() {
   std::error_code ec;
   // 1. What the previous run wrote (only the names it listed, never the user's own files).
@@ -132,14 +144,9 @@ void StagedOutputDir::Commit() {
   }
   fs::remove_all(stage_, ec);
   // 3. The manifest of this run.
-  const std::string tmp = manifest.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    for (const std::string& name : names) out << name << '\n';
-    if (!out) throw OutputError(manifest.string() + ": cannot write the output manifest");
-  }
-  fs::rename(tmp, manifest, ec);
-  if (ec) throw OutputError(manifest.string() + ": cannot write the output manifest");
+  std::string list;
+  for (const std::string& name : names) list += name + '\n';
+  WriteFileAtomic(manifest.string(), list);
   committed_ = true;
 }
 

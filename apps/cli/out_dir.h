@@ -41,6 +41,11 @@ class StagedOutputDir {
   const std::string& dir() const { return dir_; }
   // The final path of a path inside stage() (other paths unchanged).
   std::string Final(const std::string& staged_path) const;
+  // The one line (no newline) for an output that could not be written, from an OutputError's
+  // text, with the staging folder's paths given as their final ones: "quadsim:
+  // o/timeseries.csv: cannot write: the disk is full (No space left on device); partial outputs
+  // removed". Control characters escaped.
+  std::string FailureLine(const std::string& what) const;
   // Removes the entries the manifest of the previous run names, moves the staged entries into
   // dir() and writes the new manifest. Throws OutputConflict, naming the file, when a staged
   // name is already in dir() and not in the manifest (nothing moved then), else OutputError.

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <streambuf>
+
+#include "apps/io/write_error.h"
 
 extern char** environ;
 
@@ -81,24 +85,58 @@ std::string EscapeEnhanced(const std::string& s) {
   return out;
 }
 
-void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+namespace {
+
+// An output stream's buffer over a file descriptor that keeps the errno of the first failed
+// write (std::ofstream loses it: a full disk would be only "write failed").
+class FdBuf : public std::streambuf {
+ public:
+  explicit FdBuf(int fd) : fd_(fd), buf_(64 * 1024, '\0') {
+    setp(buf_.data(), buf_.data() + buf_.size());
+  }
+  int error() const { return error_; }
+
+ protected:
+  int overflow(int ch) override {
+    if (Drain() != 0) return traits_type::eof();
+    if (ch != traits_type::eof()) {
+      *pptr() = static_cast<char>(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  int sync() override { return Drain() == 0 ? 0 : -1; }
+
+ private:
+  int Drain() {
+    const std::size_t n = static_cast<std::size_t>(pptr() - pbase());
+    if (error_ == 0) error_ = WriteAllBytes(fd_, pbase(), n);
+    setp(buf_.data(), buf_.data() + buf_.size());
+    return error_;
+  }
+  int fd_;
+  std::string buf_;
+  int error_ = 0;
+};
+
+// Creates the temporary file of `path`, lets fill(fd) write it (returning the errno of a failed
+// write, or 0), and renames it to `path`; on any failure the temporary file goes.
+void WriteThroughTemp(const std::string& path, const std::function<int(int)>& fill) {
   const std::string tmp = TempName(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(path + ": cannot create the file");
-    try {
-      write(out);
-    } catch (...) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw OutputError(path + ": write failed (disk full?)");
-    }
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw OutputError(path + ": cannot create the file: " + WriteFailureText(errno));
+  int err = 0;
+  try {
+    err = fill(fd);
+  } catch (...) {
+    ::close(fd);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot write: " + WriteFailureText(err));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -106,6 +144,30 @@ void WriteFileAtomic(const std::string& path, const std::function<void(std::ostr
     std::remove(tmp.c_str());
     throw OutputError(path + ": cannot rename the temporary file: " + ec.message());
   }
+}
+
+}  // namespace
+
+void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  WriteThroughTemp(path, [&](int fd) {
+    FdBuf buf(fd);
+    std::ostream out(&buf);
+    write(out);
+    out.flush();
+    return buf.error();
+  });
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& bytes) {
+  WriteThroughTemp(path, [&](int fd) { return WriteAllBytes(fd, bytes.data(), bytes.size()); });
+}
+
+std::string GnuplotFailureText(const std::string& dir, const std::string& shown) {
+  struct statvfs info;
+  if (::statvfs(dir.c_str(), &info) == 0 && info.f_bavail == 0) {
+    return shown + ": gnuplot could not write the figures: " + WriteFailureText(ENOSPC);
+  }
+  return shown + ": gnuplot failed (is gnuplot-nox installed?)";
 }
 
 bool PrepareOutputDir(const std::string& dir) {
@@ -130,7 +192,7 @@ bool PrepareOutputDir(const std::string& dir) {
 CsvStream::CsvStream(std::string path, const std::vector<std::string>& columns, bool background)
     : path_(std::move(path)), tmp_(TempName(path_)), background_(background) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd_ < 0) throw OutputError(path_ + ": cannot create the file");
+  if (fd_ < 0) throw OutputError(path_ + ": cannot create the file: " + WriteFailureText(errno));
   buf_.reserve(kBuffer);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (c != 0) buf_.push_back(',');
@@ -201,7 +263,7 @@ void CsvStream::WriterLoop() {
     }
     const double* v = b.values.data();
     for (std::uint32_t w : b.widths) {
-      if (!failed_) Format(v, w);
+      if (error_ == 0) Format(v, w);
       v += w;
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -221,18 +283,9 @@ void CsvStream::StopWriter() {
 }
 
 void CsvStream::Flush() {
-  const char* p = buf_.data();
-  std::size_t left = buf_.size();
-  while (left > 0 && !failed_) {
-    const ssize_t w = ::write(fd_, p, left);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      failed_ = true;  // reported by Commit; the rows that follow are dropped
-      break;
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
+  if (error_ == 0) {
+    error_ = WriteAllBytes(fd_, buf_.data(), buf_.size());  // reported by Commit; rows after
+  }                                                         // a failure are dropped
   buf_.clear();
 }
 
@@ -242,11 +295,11 @@ void CsvStream::Commit() {
     StopWriter();  // the writer has formatted every row
   }
   Flush();
-  const bool closed = ::close(fd_) == 0;
+  if (::close(fd_) != 0 && error_ == 0) error_ = errno;
   fd_ = -1;
-  if (failed_ || !closed) {
+  if (error_ != 0) {
     std::remove(tmp_.c_str());
-    throw OutputError(path_ + ": write failed (disk full?)");
+    throw OutputError(path_ + ": cannot write: " + WriteFailureText(error_));
   }
   std::error_code ec;
   fs::rename(tmp_, path_, ec);
@@ -338,8 +391,6 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
   // 2 * kBins rows they get every row. The 3D path, a smooth curve, gets at most kPathRows rows.
   constexpr std::size_t kBins = 1500, kPathRows = 2000;
   auto write_rows = [&](const std::string& path, const std::vector<double>& v) {
-    std::ofstream out(path);
-    if (!out) throw OutputError(path + ": cannot create the figure data");
     std::string buf;
     for (std::size_t r = 0; r * m < v.size(); ++r) {
       for (std::size_t c = 0; c < m; ++c) {
@@ -353,8 +404,7 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
       }
       buf += '\n';
     }
-    out << buf;
-    if (!out) throw OutputError(path + ": cannot write the figure data");
+    WriteFileAtomic(path, buf);
   };
   std::vector<double> envelope;
   if (n_rows <= 2 * kBins) {
@@ -567,13 +617,11 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
     scripts.push_back(gp.str());
   }
   std::vector<std::string> script_paths;
-  bool ok = true;
   for (const std::string& text : scripts) {
     script_paths.push_back(TempName((fs::path(dir) / "figure.gp").string()));
-    std::ofstream out(script_paths.back());
-    out << text;
-    if (!out) ok = false;
+    WriteFileAtomic(script_paths.back(), text);
   }
+  bool ok = true;
   std::vector<pid_t> pids;
   if (ok) {
     posix_spawn_file_actions_t fa;
@@ -605,7 +653,7 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
   std::remove(path_data.c_str());
   if (!ok) {
     for (const auto& [tmp, final_path] : renames) std::remove(tmp.c_str());
-    throw OutputError(dir + ": gnuplot failed (is gnuplot-nox installed?)");
+    throw OutputError(GnuplotFailureText(dir, dir));
   }
   for (const auto& [tmp, final_path] : renames) {
     std::error_code ec;

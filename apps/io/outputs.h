@@ -25,9 +25,16 @@ struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes `path` through `path.tmp.<pid>.<n>` and rename. Throws OutputError (the temporary file
-// is removed).
+// Writes `path` through `path.tmp.<pid>.<n>` and rename. Throws OutputError naming `path` and
+// why (a full disk as "the disk is full (No space left on device)"; apps/io/write_error.h); the
+// temporary file is removed.
 void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write);
+void WriteFileAtomic(const std::string& path, const std::string& bytes);
+
+// Why gnuplot failed to draw into the folder `dir` (gnuplot itself does not say): a full disk,
+// "SHOWN: gnuplot could not write the figures: the disk is full (...)", else most likely a
+// missing gnuplot.
+std::string GnuplotFailureText(const std::string& dir, const std::string& shown);
 
 // Creates `dir` (and parents) if needed and checks it is writable. Throws OutputError naming the
 // folder. Returns true when the folder was created by this call.
@@ -72,7 +79,8 @@ class CsvStream : public RowSink {
   void StopWriter();     // lets the writer finish the queue, joins it
   std::string path_, tmp_, buf_;
   int fd_ = -1;
-  bool failed_ = false, committed_ = false;
+  int error_ = 0;  // errno of the first failed write (0: none)
+  bool committed_ = false;
   long long rows_ = 0;
   // Background writing.
   bool background_ = false;

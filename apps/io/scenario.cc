@@ -351,12 +351,16 @@ LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n) {
   return out;
 }
 
+std::string YamlQuoted(const std::string& text) {
+  std::string out = "'";
+  for (char ch : text) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out + "'";
+}
+
 std::string LawChoiceYaml(const LawLibrary& law, const std::map<std::string, double>& params) {
   std::ostringstream os;
   os.precision(17);
-  std::string path;
-  for (char ch : law.path()) path += ch == '\'' ? std::string("''") : std::string(1, ch);
-  os << "{plugin: '" << path << "', params: {";
+  os << "{plugin: " << YamlQuoted(law.path()) << ", params: {";
   bool first = true;
   for (const auto& [k, v] : params) {
     os << (first ? "" : ", ") << k << ": " << v;

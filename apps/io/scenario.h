@@ -139,6 +139,8 @@ class InputReader;
 LawChoice ReadLawChoice(InputReader& parent, const YAML::Node& n);
 // The same choice as a `--set controller=...` value (absolute path, full precision).
 std::string LawChoiceYaml(const LawLibrary& law, const std::map<std::string, double>& params);
+// `text` as a YAML single-quoted scalar ('it''s'), for paths written into YAML files.
+std::string YamlQuoted(const std::string& text);
 
 // The shipped default model, gains and scenario folder: models/quadrotor.xml,
 // apps/gains/thesis.yaml and apps/scenarios of the data folder (DataDir(), apps/io/data_dir.h:

@@ -1,13 +1,18 @@
 #include "apps/render/renderer.h"
 
 #include <GL/osmesa.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "apps/io/write_error.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -584,16 +589,17 @@ bool WritePngRgb24(const std::string& path, const uint8_t* rgb, int width, int h
       message = "PNG encoding failed";
       break;
     }
-    FILE* f = std::fopen(tmp_path.c_str(), "wb");
-    if (f == nullptr) {
-      message = "cannot open " + tmp_path + " for writing";
+    const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      message = "cannot open " + tmp_path + " for writing: " + WriteFailureText(errno);
       break;
     }
-    const bool written = std::fwrite(pkt->data, 1, pkt->size, f) == static_cast<size_t>(pkt->size);
-    const bool closed = std::fclose(f) == 0;
-    if (!written || !closed) {
+    int err = WriteAllBytes(fd, reinterpret_cast<const char*>(pkt->data),
+                            static_cast<std::size_t>(pkt->size));
+    if (::close(fd) != 0 && err == 0) err = errno;
+    if (err != 0) {
       std::remove(tmp_path.c_str());
-      message = "cannot write " + tmp_path;
+      message = "cannot write: " + WriteFailureText(err);
       break;
     }
     if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {

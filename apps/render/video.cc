@@ -3,7 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
-
+#include <cerrno>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +14,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "apps/io/write_error.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -28,7 +30,9 @@ extern "C" {
 namespace quadsim {
 namespace {
 
+// libav's text for `code`; a full disk or quota in quadsim's words (apps/io/write_error.h).
 std::string AvError(int code) {
+  if (code == AVERROR(ENOSPC) || code == AVERROR(EDQUOT)) return WriteFailureText(AVUNERROR(code));
   char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
   av_strerror(code, buf, sizeof(buf));
   return buf;

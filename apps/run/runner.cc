@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "apps/io/input_reader.h"
+#include "apps/io/outputs.h"
 #include "apps/run/model_cache.h"
 #include "apps/run/video_module.h"
 #include "controller/control/flight_loop.h"
@@ -463,13 +464,23 @@ class Recorder {
       std::snprintf(buf, sizeof buf, "w%d\t%.0f rad/s", i + 1, sample.omega[i]);
       right.push_back(buf);
     }
-    session_->Frame(d, sample.x.p_W, left, right);
+    try {
+      session_->Frame(d, sample.x.p_W, left, right);
+    } catch (const std::exception& e) {
+      throw OutputError(e.what());  // the video cannot be made: an output's failure
+    }
     ++frames_;
   }
 
   // Closes the file and writes the last frame. A flight that stopped early (diverged, crashed)
   // gives a shorter video: it ends where the flight ended.
-  void Finish() { session_->Finish(); }
+  void Finish() {
+    try {
+      session_->Finish();
+    } catch (const std::exception& e) {
+      throw OutputError(e.what());
+    }
+  }
 
   void set_mass(double m) { mass_ = m; }
   int frames() const { return frames_; }
@@ -781,6 +792,10 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
       Progress p{r.t_end, s.duration, r.frames, recorder ? recorder->total() : 0, r.wall_time};
       o.progress(p);
     }
+  } catch (const OutputError& e) {
+    r.status = FlightStatus::kError;
+    r.error = e.what();
+    r.output_error = true;
   } catch (const std::exception& e) {
     r.status = FlightStatus::kError;
     r.error = e.what();

@@ -80,6 +80,8 @@ struct RunResult {
   FlightStatus status = FlightStatus::kOk;  // kError when the run failed (docs/metrics.md)
   double status_time = -1.0;  // s, when the status was set (-1 for ok)
   std::string error;          // internal error message when status == kError
+  bool output_error = false;  // kError because an output could not be written (the video on a
+                              // full disk, say): `error` names the file and why
   double t_end = 0.0;         // s, simulated time reached
   Channels iae = Channels::Zero(), ise = Channels::Zero();
   Channels itae = Channels::Zero(), itse = Channels::Zero();

@@ -139,16 +139,6 @@ void RemoveTreeSafe(const char* path) {
   RemoveAt(AT_FDCWD, path, 0);
 }
 
-void WriteAllFd(int fd, const char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-}
-
 void InstallCrashHandlers(void (*handler)(int)) {
   static char alt_stack[64 * 1024];  // one per process: the main thread's (a fork's copy its own)
   stack_t ss;

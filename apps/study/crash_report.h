@@ -35,9 +35,6 @@ class SafeText {
 // internal error)".
 void AppendCrash(SafeText* text, int sig);
 
-// write(2) of all of p[0, n) to fd, EINTR retried (async-signal-safe; best effort).
-void WriteAllFd(int fd, const char* p, std::size_t n);
-
 // Installs `handler` for SIGSEGV, SIGBUS, SIGABRT, SIGFPE and SIGILL on an alternate signal stack
 // of the calling thread (a stack overflow in a law still gets its report), every signal blocked
 // while it runs and the default action restored on entry (SA_RESETHAND: a crash inside the

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <string>
 
+#include "apps/io/write_error.h"
 #include "apps/study/crash_report.h"
 #include "controller/abi/law_call.h"
 
@@ -96,8 +97,8 @@ int g_report_fd = -1;  // the pipe to the parent, for the crash handler
 // write end open as long as it lives.
 void WriteFrame(int fd, const char* message, std::size_t n) {
   const std::uint64_t len = n;
-  WriteAllFd(fd, reinterpret_cast<const char*>(&len), sizeof len);
-  WriteAllFd(fd, message, n);
+  (void)WriteAllBytes(fd, reinterpret_cast<const char*>(&len), sizeof len);  // best effort
+  (void)WriteAllBytes(fd, message, n);
 }
 
 // A crash in the child: a 'C' frame to the parent, then the child ends (the parent reports

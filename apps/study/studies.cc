@@ -196,27 +196,23 @@ std::string TempPath(const std::string& path, const std::string& what) {
 
 // Writes the trace as a gnuplot data file (NaN for non-finite values).
 void WriteTraceData(const std::string& path, const TimeSeries& ts) {
-  std::ofstream out(path);
-  if (!out) throw OutputError(path + ": cannot create the figure data");
   const std::size_t n = ts.columns.size();
   char buf[32];
-  std::string line;
+  std::string text;
   for (std::size_t r = 0; r < ts.rows(); ++r) {
-    line.clear();
     for (std::size_t c = 0; c < n; ++c) {
       const double v = ts.data[r * n + c];
-      if (c) line += ' ';
+      if (c) text += ' ';
       if (std::isfinite(v)) {
         std::snprintf(buf, sizeof buf, "%.9g", v);
-        line += buf;
+        text += buf;
       } else {
-        line += "NaN";
+        text += "NaN";
       }
     }
-    line += '\n';
-    out << line;
+    text += '\n';
   }
-  if (!out) throw OutputError(path + ": cannot write the figure data");
+  WriteFileAtomic(path, text);
 }
 
 // Distinct colours for up to 8 curves, then cycling.
@@ -313,15 +309,14 @@ nlohmann::json FlightJson(const Flight& f) {
 
 void RunGnuplot(const std::string& anchor_path, const std::string& script) {
   const std::string file = TempPath(anchor_path, "gp");
-  {
-    std::ofstream out(file);
-    out << script;
-    if (!out) throw OutputError(file + ": cannot write the gnuplot script");
-  }
+  WriteFileAtomic(file, script);
   const std::string cmd = "gnuplot " + Quote(file) + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   std::remove(file.c_str());
-  if (rc != 0) throw OutputError(anchor_path + ": gnuplot failed (is gnuplot-nox installed?)");
+  if (rc != 0) {
+    throw OutputError(GnuplotFailureText(fs::path(anchor_path).parent_path().string(),
+                                         anchor_path));
+  }
 }
 
 namespace {

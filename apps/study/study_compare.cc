@@ -303,11 +303,11 @@ std::vector<std::string> WriteCompareOutputs(const std::string& dir, const Compa
   std::vector<std::string> files;
   const std::string md_path = (fs::path(dir) / "compare.md").string();
   const std::string md = CompareMarkdown(spec, runs);
-  WriteFileAtomic(md_path, [&](std::ostream& out) { out << md; });
+  WriteFileAtomic(md_path, md);
   files.push_back(md_path);
   const std::string csv_path = (fs::path(dir) / "compare.csv").string();
   const std::string csv = CompareCsv(runs, spec.plant);
-  WriteFileAtomic(csv_path, [&](std::ostream& out) { out << csv; });
+  WriteFileAtomic(csv_path, csv);
   files.push_back(csv_path);
   nlohmann::json j;
   j["plant"] = ToString(spec.plant);

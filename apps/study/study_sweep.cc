@@ -880,7 +880,7 @@ void WriteRunFiles(const std::string& dir, const SweepSpec& spec,
                    const std::vector<SweepRun>& runs, std::vector<std::string>* files) {
   const std::string csv = (fs::path(dir) / "runs.csv").string();
   const std::string text = SweepCsv(spec, runs);
-  WriteFileAtomic(csv, [&](std::ostream& out) { out << text; });
+  WriteFileAtomic(csv, text);
   files->push_back(csv);
   const fs::path rdir = fs::path(dir) / "runs";
   PrepareOutputDir(rdir.string());
@@ -911,10 +911,10 @@ std::vector<std::string> WriteSweepOutputs(const std::string& dir, const SweepSp
     const std::vector<MonteCarloCell> cells = SummarizeMonteCarlo(spec, runs);
     const std::string csv = (fs::path(dir) / "montecarlo.csv").string();
     const std::string ctext = MonteCarloCsv(spec, cells);
-    WriteFileAtomic(csv, [&](std::ostream& out) { out << ctext; });
+    WriteFileAtomic(csv, ctext);
     const std::string md = (fs::path(dir) / "montecarlo.md").string();
     const std::string mtext = MonteCarloMarkdown(spec, cells);
-    WriteFileAtomic(md, [&](std::ostream& out) { out << mtext; });
+    WriteFileAtomic(md, mtext);
     files.push_back(csv);
     files.push_back(md);
   }
@@ -1164,11 +1164,11 @@ std::vector<std::string> WriteEnvelopeOutputs(const std::string& dir, const Swee
   }
   const std::string cpath = (fs::path(dir) / "envelope.csv").string();
   const std::string ctext = csv.str();
-  WriteFileAtomic(cpath, [&](std::ostream& out) { out << ctext; });
+  WriteFileAtomic(cpath, ctext);
   files.push_back(cpath);
   const std::string mpath = (fs::path(dir) / "envelope.md").string();
   const std::string mtext = md.str();
-  WriteFileAtomic(mpath, [&](std::ostream& out) { out << mtext; });
+  WriteFileAtomic(mpath, mtext);
   files.push_back(mpath);
   return files;
 }

@@ -519,7 +519,8 @@ TuneResult RunTune(const TuneSpec& spec, int threads,
   return result;
 }
 
-std::string GainsFileText(const TuneSpec& spec, const TuneResult& result) {
+std::string GainsFileText(const TuneSpec& spec, const TuneResult& result,
+                          const std::string& gains_dir) {
   std::ostringstream os;
   os << "# " << TuneLawName(spec) << (spec.law_library ? " parameters" : " gains")
      << " tuned by `quadsim tune " << spec.file
@@ -544,8 +545,15 @@ std::string GainsFileText(const TuneSpec& spec, const TuneResult& result) {
   }
   if (spec.law_library) {
     // The scenario key that flies them.
-    os << "# For a scenario: controller: {plugin: LIB, params: {...}} with these values.\n";
-    os << "controller:\n  plugin: '" << spec.law_library->path() << "'\n  params:\n";
+    std::string path = spec.law_library->path();
+    if (!gains_dir.empty()) {
+      std::error_code ec;
+      const fs::path rel = fs::proximate(fs::absolute(path, ec), fs::absolute(gains_dir, ec), ec);
+      if (!ec && !rel.empty()) path = rel.string();
+    }
+    os << "# For a scenario: controller: {plugin: LIB, params: {...}} with these values (the\n"
+       << "# library's path is relative to this file's folder).\n";
+    os << "controller:\n  plugin: " << YamlQuoted(path) << "\n  params:\n";
     for (const auto& [k, v] : result.best_params) os << "    " << k << ": " << Num(v) << "\n";
     return os.str();
   }
@@ -564,11 +572,12 @@ std::string GainsFileText(const TuneSpec& spec, const TuneResult& result) {
 }
 
 std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec& spec,
-                                          const TuneResult& result) {
+                                          const TuneResult& result,
+                                          const std::string& final_dir) {
   std::vector<std::string> files;
   const std::string gains = (fs::path(dir) / "gains.yaml").string();
-  const std::string text = GainsFileText(spec, result);
-  WriteFileAtomic(gains, [&](std::ostream& out) { out << text; });
+  const std::string text = GainsFileText(spec, result, final_dir.empty() ? dir : final_dir);
+  WriteFileAtomic(gains, text);
   files.push_back(gains);
 
   const std::string csv = (fs::path(dir) / "convergence.csv").string();
@@ -605,8 +614,7 @@ std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec
           << ", seed " << spec.pso.seed;
     // Custom plot: iterations on x, log y.
     const std::string data = (fs::path(dir) / ".convergence.dat.tmp").string();
-    {
-      std::ofstream out(data);
+    WriteFileAtomic(data, [&](std::ostream& out) {
       for (std::size_t i = 0; i < ts.rows(); ++i) {
         const double ff =
             i < result.swarm_failed_fraction.size() ? result.swarm_failed_fraction[i] : NAN;
@@ -614,8 +622,7 @@ std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec
             << (std::isfinite(ts.At(i, 2)) ? Num(ts.At(i, 2)) : std::string("NaN")) << " "
             << (std::isfinite(ff) ? Num(ff) : std::string("NaN")) << "\n";
       }
-      if (!out) throw OutputError(data + ": cannot write the figure data");
-    }
+    });
     const std::string tmp = (fs::path(dir) / ".convergence.png.tmp").string();
     std::ostringstream gp;
     gp << "set terminal pngcairo size 1000,650 enhanced font 'Sans,11'\n"

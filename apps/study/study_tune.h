@@ -130,13 +130,19 @@ struct TuneResult {
 TuneResult RunTune(const TuneSpec& spec, int threads,
                    const std::function<void(const TuneProgress&)>& progress = nullptr);
 
-// The gains file (same format as apps/gains/*.yaml, loadable by any scenario's `gains:`).
-std::string GainsFileText(const TuneSpec& spec, const TuneResult& result);
+// The gains file (same format as apps/gains/*.yaml, loadable by any scenario's `gains:`). For a
+// law library, its `controller: {plugin: ...}` path is written relative to `gains_dir`, the
+// folder the file will live in (paths inside a file are relative to its folder); as loaded
+// when `gains_dir` is empty.
+std::string GainsFileText(const TuneSpec& spec, const TuneResult& result,
+                          const std::string& gains_dir = {});
 
 // Writes gains.yaml, convergence.csv, convergence.png, tune.json into dir (atomically each).
-// Returns the paths written.
+// `final_dir`: where the files end up when dir is a staging folder (the library path of
+// gains.yaml is relative to it); empty: dir. Returns the paths written.
 std::vector<std::string> WriteTuneOutputs(const std::string& dir, const TuneSpec& spec,
-                                          const TuneResult& result);
+                                          const TuneResult& result,
+                                          const std::string& final_dir = {});
 
 }  // namespace quadsim
 

@@ -13,6 +13,7 @@
 #include <fcntl.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -362,6 +363,82 @@ TEST(Cli, TheNextRunRemovesTheStagingOfADeadRun) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(live));
+}
+
+// A small file system of its own (a 64 KiB tmpfs, mounted for the test and unmounted after):
+// a disk that really fills up. Mounting needs root (CAP_SYS_ADMIN), which CI's machine has.
+class SmallDisk {
+ public:
+  explicit SmallDisk(const std::string& dir) : dir_(dir) {
+    fs::create_directories(dir_);
+    mounted_ = std::system(("mount -t tmpfs -o size=64k quadsim-test-small-disk " + Q(dir_) +
+                           " 2>/dev/null").c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) std::system(("umount " + Q(dir_)).c_str());
+  }
+  SmallDisk(const SmallDisk&) = delete;
+  SmallDisk& operator=(const SmallDisk&) = delete;
+  bool mounted() const { return mounted_; }
+  // Fills the disk to its last byte with one file (`name`): the next write gets ENOSPC.
+  void Fill(const std::string& name) const {
+    std::FILE* f = std::fopen((fs::path(dir_) / name).c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::setvbuf(f, nullptr, _IONBF, 0);
+    const std::string block(4096, 'x');
+    while (std::fwrite(block.data(), 1, block.size(), f) == block.size()) {
+    }
+    std::fclose(f);
+  }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+};
+
+// Issue 21 item 6: a full disk was "internal error: .../.quadsim-partial.123.0/timeseries.csv:
+// write failed (disk full?)", naming the staging path. GIVEN a 64 KiB disk WHEN a run's
+// timeseries.csv, a run's video, or (on a disk already full) a sweep's outputs cannot be
+// written THEN exit 1 with one line naming the final file and "the disk is full (No space left
+// on device)", and nothing is left on the disk.
+TEST(Cli, AFullDiskIsReportedAsSuchNamingTheFileAndNothingIsLeft) {
+  TempDir tmp;
+  const std::string disk = tmp.Path("disk");
+  SmallDisk small(disk);
+  if (!small.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const std::string full = "the disk is full (No space left on device); partial outputs removed";
+  {
+    const std::string out = disk + "/o";
+    const Result r = Quadsim("run " + Q(kSetpoint) + " --no-video --out " + Q(out));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("quadsim: " + out + "/timeseries.csv: cannot write: " + full),
+              std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find(".quadsim-partial"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+    EXPECT_TRUE(Listing(disk).empty()) << r.output;
+  }
+  {
+    const std::string out = disk + "/v";
+    const Result r = Quadsim("run " + Q(kSetpoint) + " --set duration=1 --out " + Q(out));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    // the video or the last frame, whichever fills the disk (by the encoder's bytes)
+    EXPECT_TRUE(r.output.find(out + "/video.mp4") != std::string::npos ||
+                r.output.find(out + "/last_frame.png") != std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(full), std::string::npos) << r.output;
+    EXPECT_TRUE(Listing(disk).empty()) << r.output;
+  }
+  {
+    const std::string scn = tmp.Write("s/scn.yaml", "duration: 0.2\nvideo: {enabled: false}\n");
+    const std::string study = tmp.Write("s/study.yaml", "base: scn.yaml\nplant: analytic\n"
+                                                        "grid: {mass: [1, 1.2]}\nfigures: false\n");
+    small.Fill("filler");
+    const std::string out = disk + "/s";
+    const Result r = Quadsim("sweep " + Q(study) + " --out " + Q(out));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("quadsim: " + out + "/runs.csv: cannot write: " + full),
+              std::string::npos) << r.output;
+    EXPECT_EQ(Listing(disk), std::vector<std::string>{"filler"}) << r.output;
+  }
 }
 
 // SIGINT and SIGTERM end a run through the failure path: staging removed (and the output

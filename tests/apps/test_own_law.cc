@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "apps/io/scenario.h"
 #include "apps/run/runner.h"
@@ -417,6 +418,28 @@ TEST(OwnLaw, TuneSearchesTheDeclaredParametersIdenticallyOnOneAndTwoThreads) {
     EXPECT_LE(one.pso.best[i], 100.0);
   }
   EXPECT_NE(GainsFileText(spec, one).find("plugin: '" + kSta + "'"), std::string::npos);
+}
+
+// Issue 21 item 8: gains.yaml named the library as loaded (relative to where tune ran), so the
+// file did not work from its own folder. GIVEN a tune of a library law into --out deep/out
+// (from another working folder) THEN gains.yaml's plugin path is relative and, resolved
+// against gains.yaml's folder, is the library; a scenario there flies it.
+TEST(OwnLaw, TuneWritesTheLibraryPathRelativeToTheGainsFile) {
+  TempDir tmp("quadsim_own_law");
+  const std::string tune = tmp.Write("studies/tune.yaml", TuneText(kSta));
+  Result r = Quadsim("tune studies/tune.yaml --quiet --out deep/out", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const YAML::Node gains = YAML::LoadFile(tmp.Path("deep/out/gains.yaml"));
+  const std::string plugin = gains["controller"]["plugin"].as<std::string>();
+  EXPECT_FALSE(fs::path(plugin).is_absolute()) << plugin;
+  EXPECT_EQ(fs::weakly_canonical(fs::path(tmp.Path("deep/out")) / plugin),
+            fs::weakly_canonical(kSta)) << plugin;
+  // the tuned controller block, as the file's comment says, in a scenario beside it
+  std::ofstream(tmp.Path("deep/out/flight.yaml"))
+      << "duration: 0.5\nvideo: {enabled: false}\nfigures: false\n"
+      << "controller: {plugin: '" << plugin << "'}\n";
+  r = Quadsim("run deep/out/flight.yaml --quiet --out fly", tmp.path());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST(OwnLaw, TuneRefusesAParameterTheLawDoesNotDeclare) {

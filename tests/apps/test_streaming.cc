@@ -3,7 +3,11 @@
 // no file; the figures' trace stays bounded and keeps exact extremes and the last row; a run
 // without video never maps the renderer (OSMesa) or the encoder (libav*), a run with video does,
 // and a missing video module is a clear error that writes nothing.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/io/outputs.h"
+#include "apps/io/write_error.h"
 #include "apps/io/scenario.h"
 #include "apps/run/runner.h"
 #include "controller/sim/columns.h"
@@ -169,6 +174,20 @@ TEST(Streaming, UncommittedStreamLeavesNoFileAndKeepsTheOldOne) {
 // limit while the CSV streams) leaves no timeseries.csv under the final name: see
 // test_guard_outputs (GuardAtomic). Here: a failed run (a video whose module is missing) writes
 // nothing at all, and says what is missing (exit 1, docs/contracts.md).
+// Issue 21 item 6: a write on a full disk is said as such. /dev/full fails every write with
+// ENOSPC, as a full disk does (no root needed; test_cli fills a real tmpfs).
+TEST(Streaming, AWriteOnAFullDeviceReportsTheDiskIsFull) {
+  const int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  const std::string bytes(100, 'x');
+  EXPECT_EQ(WriteAllBytes(fd, bytes.data(), bytes.size()), ENOSPC);
+  EXPECT_EQ(WriteAllBytes(fd, bytes.data(), 0), 0);  // nothing to write: no write at all
+  ::close(fd);
+  EXPECT_EQ(WriteFailureText(ENOSPC), "the disk is full (No space left on device)");
+  EXPECT_EQ(WriteFailureText(EDQUOT), "the disk quota is exceeded (Disk quota exceeded)");
+  EXPECT_EQ(WriteFailureText(EACCES), "Permission denied");
+}
+
 TEST(Streaming, MissingVideoModuleIsAClearErrorAndWritesNothing) {
   TempDir tmp;
   const std::string out = tmp.Path("out");
