@@ -2,8 +2,8 @@
 # PSO: swarm 24, iterations 40, seed 1, w 0.7, c1 1.5, c2 1.5; bounds [0, 100]; plant analytic.
 # Objective: weighted sum of iae over x, y, z, phi, theta, psi on:
 #   circle control_rate=250 (weight 1, bldc, 20 s)
-# Start gains (apps/gains/bsc.yaml): J = 3.2461058155635372; these gains: J = 1.8823119187999584.
-# On the MuJoCo plant: start J = 3.246105717460197, these gains J = 1.882310991591132.
+# Start gains (apps/gains/bsc.yaml): J = 3.2461058159587428; these gains: J = 1.8823119191951652.
+# On the MuJoCo plant: start J = 3.2461057178554049, these gains J = 1.8823109919863388.
 controller: bsc
 c1_phi: 11.807017471309317
 c1_theta: 30.798227327611418

@@ -2,8 +2,8 @@
 # PSO: swarm 24, iterations 40, seed 1, w 0.7, c1 1.5, c2 1.5; bounds [0, 100]; plant analytic.
 # Objective: weighted sum of iae over x, y, z, phi, theta, psi on:
 #   circle control_rate=250 (weight 1, bldc, 20 s)
-# Start gains (apps/studies/start_bsmc_bldc.gains.yaml): J = 3.7839372156127187; these gains: J = 1.9044066411176466.
-# On the MuJoCo plant: start J = 3.7839371062175591, these gains J = 1.9044063159342597.
+# Start gains (apps/studies/start_bsmc_bldc.gains.yaml): J = 3.7839372154630992; these gains: J = 1.904406640678187.
+# On the MuJoCo plant: start J = 3.7839371060679379, these gains J = 1.9044063154947988.
 controller: bsmc
 c_phi: 6.0836222964076079
 c_theta: 14.184629504943615

@@ -2,8 +2,8 @@
 # PSO: swarm 24, iterations 40, seed 1, w 0.7, c1 1.5, c2 1.5; bounds [0, 100]; plant analytic.
 # Objective: weighted sum of iae over x, y, z, phi, theta, psi on:
 #   circle control_rate=250 (weight 1, bldc, 20 s)
-# Start gains (apps/gains/smc.yaml): J = 5.1879418971501705; these gains: J = 4.471737602428342.
-# On the MuJoCo plant: start J = 5.1829979688962338, these gains J = 4.4732322532436051.
+# Start gains (apps/gains/smc.yaml): J = 5.1879416983690998; these gains: J = 4.4717372809079139.
+# On the MuJoCo plant: start J = 5.1829978282880385, these gains J = 4.4732319197929238.
 controller: smc
 lambda_phi: 12.242754683751722
 lambda_theta: 14.97085206852325
