@@ -58,7 +58,9 @@ src=$scratch/src
 build=$src/build-mutate
 
 # --- the list: parse and check every entry against the working tree (fails loudly)
-entries=$scratch/entries.json
+# (per process: a --check beside a running mutate.sh of the same checkout must not replace the
+# running one's selection)
+entries=$scratch/entries.$$.json
 mkdir -p "$scratch"
 "$py" - "$list" "$root" "$mode" "$entries" "${only[@]+"${only[@]}"}" <<'PY'
 import json, sys, os
@@ -108,7 +110,7 @@ json.dump(sel, open(out, "w"))
 eq = sum(1 for b in blocks if "equivalent" in b)
 print(f"mutate.sh: {len(blocks)} entries ({eq} marked equivalent) match the code; {len(sel)} selected ({mode})")
 PY
-[[ $mode == check ]] && exit 0
+[[ $mode == check ]] && { rm -f "$entries"; exit 0; }
 
 # --- scratch copy: only files whose content differs are rewritten (fresh mtime, so make
 # rebuilds them); files gone from the tree are removed.
@@ -146,8 +148,8 @@ revert() {
   fi
   planted_file=""
 }
-trap 'revert' EXIT
-trap 'revert; echo "mutate.sh: interrupted (scratch copy reverted)" >&2; exit 130' INT TERM HUP
+trap 'revert; rm -f "$entries"' EXIT
+trap 'revert; rm -f "$entries"; echo "mutate.sh: interrupted (scratch copy reverted)" >&2; exit 130' INT TERM HUP
 
 export CCACHE_BASEDIR=$src CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 launcher=()
