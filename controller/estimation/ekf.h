@@ -63,13 +63,13 @@ struct EkfConfig {
 };
 
 // The configuration for these sensors: the IMU's noise and walks as above; measurement sigma =
-// each channel's `noise`; initial sigma: position the position source's noise (mocap, else
-// GNSS), velocity the GNSS velocity noise, else sqrt(2) x position noise x the position rate
-// (two differenced poses), attitude the mocap attitude noise, else roll and pitch from
-// levelling the accelerometer (accel noise / g) and yaw the mag noise; biases the channels'
-// bias_sigma (accel, gyro, baro[0]); horizon the largest latency plus one IMU period. Every
-// sigma of a channel that is enabled but exact (0) is floored at kEkfMinSigma in its unit,
-// so the filter keeps listening to an exact sensor without a singular innovation.
+// each channel's `noise`; initial sigma: position, velocity and attitude kEkfMinSigma (the
+// alignment is exact: Estimator::Reset starts the filter at the true initial state, so their
+// initial error is 0, and a larger prior would only let the first measurements' noise in),
+// biases the channels' bias_sigma (accel, gyro, baro[0]: the estimate starts at 0, the unit's
+// power-on bias is unknown); horizon the largest latency plus one IMU period. Every sigma of a
+// channel that is enabled but exact (0) is floored at kEkfMinSigma in its unit, so the filter
+// keeps listening to an exact sensor without a singular innovation.
 EkfConfig EkfConfigFor(const RawSensors& sensors);
 constexpr double kEkfMinSigma = 1e-6;
 

@@ -491,6 +491,42 @@ TEST(Ekf, ConstantImuBiasesAreEstimatedWithinThreeSigmaAfterTwentySecondsOfHover
   }
 }
 
+TEST(Ekf, AnExactStartAtRestKeepsTheVelocityThroughTheFirstPoses) {
+  // GIVEN the pose_imu rig with its datasheet noise (and 5 ms latency), a vehicle at rest,
+  // level (the accelerometer reads +g), and the filter started at that true state, as
+  // EstimatedStateSensor starts it
+  double worst = 0, worst_sigma = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    RawSensorConfig c;
+    ASSERT_TRUE(RawRig("pose_imu", &c));
+    c.seed = seed;
+    auto raw = MakeRaw(c);
+    Ekf ekf(EkfConfigFor(*raw));
+    State rest;
+    rest.euler << 0, 0, 0.5;
+    ekf.Reset(rest, 0);
+    std::vector<RawSample> out;
+    for (long long k = 0; k <= 200; ++k) {
+      out.clear();
+      raw->Sample(k, rest, &out);
+      for (const RawSample& s : out) ekf.Add(s);
+      worst = std::max(worst, ekf.Estimate().v_W.norm());
+      worst_sigma = std::max(worst_sigma, ekf.Sigma().segment<3>(3).maxCoeff());
+    }
+  }
+  std::printf("first 0.2 s at rest, 20 seeds: max |v error| %.4g m/s, max sigma_v %.4g m/s\n",
+              worst, worst_sigma);
+  // THEN over the first 0.2 s (20 poses) the velocity stays within 0.1 m/s of 0 and its sigma
+  // below 0.05 m/s: the start is exact, so what can enter v is the accelerometer's power-on
+  // bias prior (20 mg = 0.196 m/s^2 per axis, 0.039 m/s after 0.2 s at 1 sigma; the norm of
+  // three axes, worst of 20 seeds, ~2.5 sigma: 0.1), the motion capture pinning the position.
+  // (Measured: 0.055 m/s, sigma 0.022 m/s. With a prior that claimed the velocity unknown,
+  // sqrt(2) x 3.54 mm x 100 Hz = 0.5 m/s as if two poses were differenced, the first poses'
+  // noise went into v: 0.55 m/s, sigma 0.5 m/s.)
+  EXPECT_LT(worst, 0.1);
+  EXPECT_LT(worst_sigma, 0.05);
+}
+
 TEST(Ekf, ALateMeasurementFusedAtItsTimeGivesTheLatencyFreeEstimate) {
   // GIVEN the pose_imu rig (noise on) with its 5 ms motion-capture latency and the same rig
   // without latency (the same draws), on the circle
