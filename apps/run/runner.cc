@@ -372,6 +372,19 @@ nlohmann::json MetricsJson(const Scenario& s, const MetricsResult& mr, const Run
   if (s.law) j["controller_plugin"] = {{"library", s.law->path()}, {"params", s.law_params}};
   j["actuation"] = ToString(s.actuation);
   if (!s.faults.empty()) j["faults"] = FaultsJson(s.faults, r.t_end);
+  if (mr.estimation.on) {  // raw sensors and an estimator (docs/metrics.md, "Estimation")
+    const MetricsResult::Estimation& e = mr.estimation;
+    static const char* kAxes[] = {"x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
+                                  "p", "q", "r"};
+    nlohmann::json rms;
+    for (int i = 0; i < 12; ++i) rms[kAxes[i]] = e.rms[i];
+    j["estimation"] = {{"estimator", s.estimator},
+                       {"rms_error", rms},
+                       {"mean_nees", time_or_null(e.mean_nees)},
+                       {"nees_dof", 9},
+                       {"samples", e.samples},
+                       {"gated", e.gated}};
+  }
   j["trajectory"] = s.trajectory;
   j["wall_time"] = r.wall_time;
   j["real_time_factor"] = r.real_time_factor;
@@ -459,6 +472,12 @@ class Recorder {
     }
     std::snprintf(buf, sizeof buf, "|e_p|\t%.3f m", (sample.x.p_W - sample.log.ref.p).norm());
     left.push_back(buf);
+    if (sample.estimated) {  // the estimator's position error, and its 3 sigma bound
+      const double sigma = sample.estimate.sigma.head<3>().norm();
+      std::snprintf(buf, sizeof buf, "est err\t%.1f mm, 3 sigma %.1f",
+                    1e3 * (sample.measured.p_W - sample.x.p_W).norm(), 3e3 * sigma);
+      left.push_back(buf);
+    }
     for (const std::string& line : FaultHudLines(faults_, t)) left.push_back(line);
     for (int i = 0; i < 4; ++i) {
       std::snprintf(buf, sizeof buf, "w%d\t%.0f rad/s", i + 1, sample.omega[i]);
@@ -535,6 +554,7 @@ std::vector<std::string> TimeSeriesGroups(const Scenario& s) {
   std::vector<std::string> groups;  // OptionalColumnGroups() names, one line per feature
   // with a rig the measured state is the estimator's (what the law read)
   if (!s.sensors.Perfect() || !s.rig.empty()) groups.push_back("measured");
+  if (!s.rig.empty()) groups.push_back("estimate");
   if (s.battery) groups.push_back("battery");
   return groups;
 }

@@ -67,6 +67,9 @@ struct FlightSample {
   Eigen::Vector4d omega = Eigen::Vector4d::Zero(); // rad/s, rotor speeds at t
   FlightLog log;                                   // the evaluation the step flies (see flight.h)
   State measured;  // the state the controller read at t (= x without a sensor; docs/sensors.md)
+  // With an estimating sensor stage (StateSensor::Report): its report on `measured`.
+  bool estimated = false;
+  EstimateReport estimate;
   // Per rotor, the fraction of the step's command (by stage weight) that asked for Omega^2 < 0
   // or Omega > Omega_max of the plant, and the fraction in which any rotor was; in [0, 1]. NaN
   // (a sample not made by the flight engine): the metrics take the flag of log.squares.

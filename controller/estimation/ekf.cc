@@ -208,6 +208,15 @@ void Ekf::Add(const RawSample& s) {
   Publish();
 }
 
+double Ekf::Nees(const State& truth) const {
+  Eigen::Matrix<double, 9, 1> e;
+  e.segment<3>(0) = truth.p_W - now_.p;
+  e.segment<3>(3) = truth.v_W - now_.v;
+  e.segment<3>(6) = LogSo3(now_.R.transpose() * RotationFromEuler(truth.euler));
+  const Eigen::Matrix<double, 9, 9> p = now_.P.topLeftCorner<9, 9>();
+  return e.dot(p.ldlt().solve(e));
+}
+
 void Ekf::Publish() {
   const double psi_prev = estimate_.euler.z();
   estimate_.p_W = now_.p;

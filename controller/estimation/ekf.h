@@ -86,6 +86,7 @@ class Ekf : public Estimator {
   State Estimate() const override { return estimate_; }
   Eigen::Matrix<double, 16, 1> Sigma() const override;
   long long gated() const override { return gated_; }
+  double Nees(const State& truth) const override;
 
   const Matrix16d& covariance() const { return now_.P; }
   // The nominal biases.

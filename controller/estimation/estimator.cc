@@ -12,6 +12,11 @@ Eigen::Matrix<double, 16, 1> Estimator::Sigma() const {
   return Eigen::Matrix<double, 16, 1>::Constant(NAN);
 }
 
+double Estimator::Nees(const State& truth) const {
+  (void)truth;
+  return NAN;
+}
+
 const char* EstimatorName(EstimatorKind kind) {
   return kind == EstimatorKind::kEkf ? "ekf" : "complementary";
 }
@@ -34,6 +39,7 @@ std::unique_ptr<EstimatedStateSensor> EstimatedStateSensor::Create(
 void EstimatedStateSensor::Reset() {
   sensors_->Reset();
   last_k_ = -1;
+  report_ = EstimateReport();
 }
 
 State EstimatedStateSensor::Measure(long long k, double t, const State& x_true) {
@@ -50,7 +56,16 @@ State EstimatedStateSensor::Measure(long long k, double t, const State& x_true) 
   sensors_->Sample(k, x_true, &samples_);
   for (const RawSample& s : samples_) estimator_->Add(s);
   last_ = estimator_->Estimate();
+  report_.sigma = estimator_->Sigma().head<9>();
+  report_.nees = estimator_->Nees(x_true);
+  report_.gated = estimator_->gated();
   return last_;
+}
+
+bool EstimatedStateSensor::Report(EstimateReport* out) const {
+  if (last_k_ < 0) return false;
+  *out = report_;
+  return true;
 }
 
 }  // namespace quadsim

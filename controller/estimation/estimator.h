@@ -47,6 +47,9 @@ class Estimator {
   virtual Eigen::Matrix<double, 16, 1> Sigma() const;
   // Measurements refused by the innovation gate so far.
   virtual long long gated() const { return 0; }
+  // The normalised estimation error squared of [p_W, v_W, attitude] (9 degrees of freedom;
+  // StateSensor's EstimateReport) against the true state `truth`; NaN without a covariance.
+  virtual double Nees(const State& truth) const;
 };
 
 enum class EstimatorKind { kComplementary, kEkf };
@@ -72,6 +75,7 @@ class EstimatedStateSensor : public StateSensor {
   // Once per step k = 0, 1, ... in order (calling again with the same k returns the same
   // value); the estimator starts from x_true at k = 0. Throws std::logic_error otherwise.
   State Measure(long long k, double t, const State& x_true) override;
+  bool Report(EstimateReport* out) const override;
 
  private:
   EstimatedStateSensor() = default;
@@ -80,6 +84,7 @@ class EstimatedStateSensor : public StateSensor {
   std::vector<RawSample> samples_;
   long long last_k_ = -1;
   State last_;
+  EstimateReport report_;
 };
 
 }  // namespace quadsim

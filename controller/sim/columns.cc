@@ -91,6 +91,21 @@ const std::vector<ColumnGroup>& OptionalColumnGroups() {
            {"q_meas", "rad/s", [](const LogRow& r) { return r.sample.measured.w_B.y(); }},
            {"r_meas", "rad/s", [](const LogRow& r) { return r.sample.measured.w_B.z(); }},
        }},
+      // estimate: what an estimator reports of the estimate the law read (the "measured"
+      // group): 1 sigma of its error and the NEES against the true state (StateSensor::Report)
+      {"estimate",
+       {
+           {"sigma_x", "m", [](const LogRow& r) { return r.sample.estimate.sigma[0]; }},
+           {"sigma_y", "m", [](const LogRow& r) { return r.sample.estimate.sigma[1]; }},
+           {"sigma_z", "m", [](const LogRow& r) { return r.sample.estimate.sigma[2]; }},
+           {"sigma_vx", "m/s", [](const LogRow& r) { return r.sample.estimate.sigma[3]; }},
+           {"sigma_vy", "m/s", [](const LogRow& r) { return r.sample.estimate.sigma[4]; }},
+           {"sigma_vz", "m/s", [](const LogRow& r) { return r.sample.estimate.sigma[5]; }},
+           {"sigma_att_x", "rad", [](const LogRow& r) { return r.sample.estimate.sigma[6]; }},
+           {"sigma_att_y", "rad", [](const LogRow& r) { return r.sample.estimate.sigma[7]; }},
+           {"sigma_att_z", "rad", [](const LogRow& r) { return r.sample.estimate.sigma[8]; }},
+           {"nees", "1", [](const LogRow& r) { return r.sample.estimate.nees; }},
+       }},
       // battery: the supply at the step's start (controller/vehicle/battery.h)
       {"battery",
        {

@@ -34,8 +34,9 @@ struct Column {
 
 // A named set of columns a run adds when a feature is on.
 struct ColumnGroup {
-  // "measured": the state the controller read (a sensor is on); "battery": the supply (a
-  // battery is on)
+  // "measured": the state the controller read (a sensor is on); "estimate": an estimator's
+  // sigmas and NEES (raw sensors and an estimator are on); "battery": the supply (a battery is
+  // on)
   const char* name;
   std::vector<Column> columns;
 };

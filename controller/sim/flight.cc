@@ -288,6 +288,7 @@ FlightOutcome Fly(Plant* plant, FlightLoop* loop, const FlightSpec& spec,
     sample.omega = plant->rotor_speeds();
     sample.measured =
         spec.sensor != nullptr ? spec.sensor->Measure(k, t, sample.x) : sample.x;
+    sample.estimated = spec.sensor != nullptr && spec.sensor->Report(&sample.estimate);
     if (sampled && closing) {
       // no step follows: no sample instant, nothing applies; the held evaluation of step N - 1
       sample.log.t = t;

@@ -62,6 +62,20 @@ const char* ChannelName(int channel) {
 MetricsAccumulator::MetricsAccumulator(const MetricsConfig& config) : config_(config) {}
 
 void MetricsAccumulator::Add(const FlightSample& s) {
+  if (s.estimated && result_.status == FlightStatus::kOk) {
+    Eigen::Matrix<double, 12, 1> e;
+    e << s.measured.p_W - s.x.p_W, s.measured.v_W - s.x.v_W, s.measured.euler - s.x.euler,
+        s.measured.w_B - s.x.w_B;
+    e[8] = WrapAngle(e[8]);
+    result_.estimation.on = true;
+    est_sq_ += e.cwiseProduct(e);
+    ++result_.estimation.samples;
+    if (std::isfinite(s.estimate.nees)) {
+      nees_sum_ += s.estimate.nees;
+      ++nees_n_;
+    }
+    result_.estimation.gated = s.estimate.gated;
+  }
   if (s.saturated.allFinite() && std::isfinite(s.saturated_any)) {
     AddSample(s.t, s.x, s.omega, s.log, &s.saturated, s.saturated_any);
   } else {
@@ -190,6 +204,10 @@ void MetricsAccumulator::AddSample(double t, const State& x, const Eigen::Vector
 MetricsResult MetricsAccumulator::Finish() const {
   MetricsResult out = result_;
   out.duration = n_ > 1 ? t_prev_ - t0_ : 0.0;
+  if (out.estimation.samples > 0) {
+    out.estimation.rms = (est_sq_ / static_cast<double>(out.estimation.samples)).cwiseSqrt();
+  }
+  if (nees_n_ > 0) out.estimation.mean_nees = nees_sum_ / static_cast<double>(nees_n_);
   if (out.duration > 0.0) out.chattering /= out.duration;
   for (int i = 0; i < kNumChannels; ++i) {
     const StepTrack& st = step_[i];

@@ -85,6 +85,17 @@ struct MetricsResult {
     return duration > 0.0 ? time_any_saturated / duration : 0.0;
   }
   double iae_position_sum() const { return channel[0].iae + channel[1].iae + channel[2].iae; }
+  // With an estimator (FlightSample::estimated): the estimate the law read against the true
+  // state, over the samples up to the status (docs/metrics.md, "Estimation").
+  struct Estimation {
+    bool on = false;
+    // RMS over the samples of estimate - truth: x, y, z [m], vx, vy, vz [m/s], phi, theta,
+    // psi [rad] (psi wrapped to (-pi, pi]), p, q, r [rad/s]
+    Eigen::Matrix<double, 12, 1> rms = Eigen::Matrix<double, 12, 1>::Zero();
+    double mean_nees = NAN;  // over the samples with a finite NEES (NaN: none)
+    long long samples = 0;
+    long long gated = 0;  // measurements gated by the end
+  } estimation;
 };
 
 class MetricsAccumulator {
@@ -120,6 +131,9 @@ class MetricsAccumulator {
   void AddSample(double t, const State& x, const Eigen::Vector4d& omega, const FlightLog& log,
                  const Eigen::Vector4d* saturated, double saturated_any);
   Eigen::Vector4d sat_prev_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix<double, 12, 1> est_sq_ = Eigen::Matrix<double, 12, 1>::Zero();  // sums
+  double nees_sum_ = 0.0;
+  long long nees_n_ = 0;
   double sat_any_prev_ = 0.0;
   bool lifted_off_ = false;
 };

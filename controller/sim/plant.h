@@ -31,11 +31,23 @@ class StageControl {
 // are the sensor's business. Used only with a control_rate (the law is then evaluated on it at
 // its sample instants); the rotor speeds the controller reads (bldc speed loop) stay the true
 // ones, the ESC's.
+//
+// A stage that estimates (an estimator on raw sensors, controller/estimation/estimator.h) also
+// reports what it knows of its estimate at the last Measure (Report, an EstimateReport of
+// controller/vehicle/state.h): the engine logs it with the sample (FlightSample::estimate) and
+// the metrics sum it up (docs/metrics.md).
+
 class StateSensor {
  public:
   virtual ~StateSensor() = default;
   virtual void Reset() = 0;
   virtual State Measure(long long k, double t, const State& x_true) = 0;
+  // The report on the last Measure; false (and *out untouched) for a stage that does not
+  // estimate (the measured-state sensor of controller/sensors/).
+  virtual bool Report(EstimateReport* out) const {
+    (void)out;
+    return false;
+  }
 };
 
 // The stage weights of the integrators the plants use.

@@ -2,6 +2,8 @@
 #ifndef QUADSIM_CONTROLLER_STATE_H_
 #define QUADSIM_CONTROLLER_STATE_H_
 
+#include <cmath>
+
 #include <Eigen/Dense>
 
 namespace quadsim {
@@ -71,6 +73,18 @@ inline Eigen::Matrix3d BodyRateFromEulerRate(const Eigen::Vector3d& euler) {
   m << 1, 0, -st, 0, cp, ct * sp, 0, -sp, ct * cp;
   return m;
 }
+
+// What a state estimator reports of its estimate (controller/sim/plant.h, StateSensor::Report).
+struct EstimateReport {
+  // 1 sigma of the estimate's error [p_W (3) m, v_W (3) m/s, attitude error angles (3) rad,
+  // body frame: R_true = R_est Exp(dtheta)]; NaN where the estimator keeps no covariance.
+  Eigen::Matrix<double, 9, 1> sigma = Eigen::Matrix<double, 9, 1>::Constant(NAN);
+  // The normalised estimation error squared of those 9 against the true state Measure was
+  // given, e^T P^-1 e (chi-square with 9 degrees of freedom for a consistent filter); NaN
+  // without a covariance.
+  double nees = NAN;
+  long long gated = 0;  // measurements the estimator's innovation gate refused so far
+};
 
 }  // namespace quadsim
 

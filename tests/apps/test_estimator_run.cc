@@ -3,6 +3,7 @@
 // line and key, writing nothing), a run whose measured columns are the estimate the law read
 // (near the truth, not equal to it), the same bytes for the same seed on both plants' runner,
 // and the shipped apps/scenarios/circle_ekf.yaml.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -46,7 +47,7 @@ TEST(EstimatorKey, DefaultIsTruthAndARigNeedsAnEstimator) {
   EXPECT_EQ(e.rig, "pose_imu");
   EXPECT_EQ(e.estimator, "ekf");
   EXPECT_TRUE(e.sensors.Perfect());  // no measured-state noise on top
-  EXPECT_EQ(TimeSeriesGroups(e), std::vector<std::string>{"measured"});
+  EXPECT_EQ(TimeSeriesGroups(e), (std::vector<std::string>{"measured", "estimate"}));
 }
 
 TEST(EstimatorKey, BadInputNamesTheLineAndTheKey) {
@@ -80,23 +81,28 @@ TEST(EstimatorKey, TheBinaryExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(tmp.Path("out")));
 }
 
-TimeSeries Fly(const std::string& rig, const std::string& estimator, unsigned seed,
-               const std::string& plant = "") {
+RunResult FlyRun(const std::string& rig, const std::string& estimator, unsigned seed,
+                 const std::string& plant = "") {
   const Scenario s = Parse(
       "duration: 2\ncontrol_rate: 250\ncontroller: bsc\nvideo: {enabled: false}\n"
       "figures: {enabled: false}\ntrajectory: {type: circle}\ninitial: {position: [0, 0.5, 3]}\n"
       "seed: " + std::to_string(seed) + "\nsensors: " + rig + "\nestimator: " + estimator +
       "\n" + plant);
   RunOptions o;
-  const RunResult r = RunScenario(s, o);
+  RunResult r = RunScenario(s, o);
   EXPECT_EQ(r.status, FlightStatus::kOk) << r.error;
-  return r.timeseries;
+  return r;
+}
+
+TimeSeries Fly(const std::string& rig, const std::string& estimator, unsigned seed,
+               const std::string& plant = "") {
+  return FlyRun(rig, estimator, seed, plant).timeseries;
 }
 
 TEST(EstimatorKey, ARunLogsTheEstimateTheLawRead) {
   for (const std::string est : {"ekf", "complementary"}) {
     const TimeSeries ts = Fly("pose_imu", est, 1);
-    ASSERT_EQ(ts.columns, TimeSeriesColumnNames({"measured"}));
+    ASSERT_EQ(ts.columns, TimeSeriesColumnNames({"measured", "estimate"}));
     const std::vector<double> x = ts.Column("x"), xm = ts.Column("x_meas");
     const std::vector<double> phi = ts.Column("phi"), phim = ts.Column("phi_meas");
     double dx = 0, dphi = 0;
@@ -111,6 +117,63 @@ TEST(EstimatorKey, ARunLogsTheEstimateTheLawRead) {
     EXPECT_GT(dphi, 0.0) << est;
     EXPECT_LT(dphi, 0.035) << est;
   }
+}
+
+// Issue 22 item 3: the estimate's sigmas and NEES per row, and in metrics.json the estimation
+// error RMS per axis, the mean NEES and the gated count. GIVEN BSC on pose_imu + ekf (2 s) THEN
+// the "estimation" block equals what the CSV's own columns give (x_meas - x, ..., psi wrapped;
+// the mean of the nees column), to 1e-12 relative: the same samples, summed in the same order;
+// the EKF's sigmas are positive and its mean NEES is of the order of its 9 degrees of freedom
+// (a consistent filter; the 50-seed band is test_estimation's); the complementary filter keeps
+// no covariance (NaN sigma and NEES, mean_nees null); a truth flight has neither.
+TEST(EstimatorKey, MetricsSumUpTheEstimationErrorAndNees) {
+  const RunResult r = FlyRun("pose_imu", "ekf", 1);
+  const TimeSeries& ts = r.timeseries;
+  ASSERT_TRUE(r.metrics.contains("estimation")) << r.metrics.dump();
+  const nlohmann::json& e = r.metrics["estimation"];
+  EXPECT_EQ(e["estimator"], "ekf");
+  EXPECT_EQ(e["samples"].get<long long>(), static_cast<long long>(ts.rows()));
+  const std::vector<std::pair<std::string, std::string>> axes = {
+      {"x", "x"}, {"y", "y"}, {"z", "z"}, {"vx", "vx"}, {"vy", "vy"}, {"vz", "vz"},
+      {"phi", "phi"}, {"theta", "theta"}, {"psi", "psi"}, {"p", "p"}, {"q", "q"}, {"r", "r"}};
+  for (const auto& [axis, truth_col] : axes) {
+    if (std::find(ts.columns.begin(), ts.columns.end(), truth_col) == ts.columns.end()) {
+      ADD_FAILURE() << "no true-state column " << truth_col;
+      continue;
+    }
+    const std::vector<double> t = ts.Column(truth_col), m = ts.Column(axis + "_meas");
+    double sq = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      double d = m[k] - t[k];
+      if (axis == "psi") d = std::remainder(d, 2 * M_PI);
+      sq += d * d;
+    }
+    const double rms = std::sqrt(sq / static_cast<double>(t.size()));
+    EXPECT_NEAR(e["rms_error"][axis].get<double>(), rms, 1e-12 * rms + 1e-300) << axis;
+  }
+  const std::vector<double> nees = ts.Column("nees");
+  double sum = 0;
+  for (double v : nees) sum += v;
+  const double mean = sum / static_cast<double>(nees.size());
+  EXPECT_NEAR(e["mean_nees"].get<double>(), mean, 1e-12 * mean);
+  EXPECT_GT(mean, 1.0);
+  EXPECT_LT(mean, 30.0);
+  for (const char* c : {"sigma_x", "sigma_vz", "sigma_att_z"}) {
+    for (double v : ts.Column(c)) ASSERT_GT(v, 0.0) << c;
+  }
+  EXPECT_GE(e["gated"].get<long long>(), 0);
+
+  const RunResult cf = FlyRun("pose_imu", "complementary", 1);
+  ASSERT_TRUE(cf.metrics.contains("estimation"));
+  EXPECT_TRUE(cf.metrics["estimation"]["mean_nees"].is_null());
+  EXPECT_TRUE(std::isnan(cf.timeseries.Column("sigma_x")[0]));
+
+  const Scenario truth = Parse("duration: 0.5\nvideo: {enabled: false}\n"
+                               "figures: {enabled: false}\n");
+  RunOptions o;
+  const RunResult t = RunScenario(truth, o);
+  EXPECT_FALSE(t.metrics.contains("estimation"));
+  EXPECT_EQ(t.timeseries.columns, TimeSeriesColumnNames());
 }
 
 TEST(EstimatorKey, SameSeedSameBytesOtherSeedOtherBytes) {
