@@ -68,6 +68,12 @@ jobs=(
   "envelope_tuned_min0.5|full|sweep apps/studies/envelope_tuned.yaml --set envelope.min=0.5|envelope.md=$res/envelope_tuned_min0.5.md"
   "rates|full|sweep apps/studies/rates/rates.yaml|runs.csv=$res/rates/rates_runs.csv by_control_rate_controller-BSMC_sensors-perfect_attitude.png=media/rates_bsmc_attitude.png by_control_rate_controller-BSMC_hand-set_sensors-mocap_imu_position.png=media/rates_bsmc_handset_mocap_position.png"
   "rates_montecarlo|full|sweep apps/studies/rates/montecarlo.yaml|montecarlo.csv=$res/rates/montecarlo.csv montecarlo.md=$res/rates/montecarlo.md runs.csv=$res/rates/montecarlo_runs.csv"
+  # issue 22 item 5: the rates study on raw sensors through the EKF (its true-state row and the
+  # super-twisting library law are the same file with --set, see its header)
+  "rates_estimators|full|sweep apps/studies/rates/estimators.yaml|montecarlo.csv=$res/rates/estimators.csv montecarlo.md=$res/rates/estimators.md runs.csv=$res/rates/estimators_runs.csv"
+  "rates_estimators_truth|cheap|sweep apps/studies/rates/estimators.yaml --set grid.sensors=[perfect] --set set.sensors=perfect --set set.estimator=truth --set montecarlo.samples=1|montecarlo.csv=$res/rates/estimators_truth.csv runs.csv=$res/rates/estimators_truth_runs.csv"
+  "rates_estimators_sta|full|sweep apps/studies/rates/estimators.yaml --set grid.controller=~ --set set.controller.plugin=$build/apps/laws/super_twisting/libquadsim_sta.so --set set.switching=~|montecarlo.csv=$res/rates/estimators_sta.csv montecarlo.md=$res/rates/estimators_sta.md runs.csv=$res/rates/estimators_sta_runs.csv"
+  "rates_estimators_sta_truth|cheap|sweep apps/studies/rates/estimators.yaml --set grid.controller=~ --set set.controller.plugin=$build/apps/laws/super_twisting/libquadsim_sta.so --set set.switching=~ --set grid.sensors=[perfect] --set set.sensors=perfect --set set.estimator=truth --set montecarlo.samples=1|montecarlo.csv=$res/rates/estimators_sta_truth.csv runs.csv=$res/rates/estimators_sta_truth_runs.csv"
 )
 
 if [[ $list == 1 ]]; then

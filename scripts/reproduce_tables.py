@@ -79,6 +79,49 @@ def rates_montecarlo():
     print()
 
 
+def estimators_table():
+    """Issue 22 item 5: the rates study's laws on raw sensors through the EKF, beside the true
+    state (results/rates/estimators*.csv: the four jobs of scripts/reproduce.sh)."""
+    cells, runs = [], []
+    for name in ("estimators", "estimators_sta", "estimators_truth", "estimators_sta_truth"):
+        cells += rows(f"rates/{name}.csv")
+        runs += rows(f"rates/{name}_runs.csv")
+    laws = ["BSMC", "SMC", "BSC", "sta", "BSMC hand-set", "SMC hand-set", "BSC hand-set"]
+    names = {"sta": "STA (untuned defaults)"}
+    rigs = (("perfect", "true state"), ("pose_imu", "pose_imu + ekf"), ("gnss_imu", "gnss_imu + ekf"))
+    rates = ["1000", "500", "250", "100"]
+    print("<!-- quadsim sweep apps/studies/rates/estimators.yaml (and its --set for the true state "
+          "and the STA, scripts/reproduce.sh --list): results/rates/estimators*.csv -->")
+    print("| law, rig | " + " | ".join(f"{c} Hz" for c in rates) + " |")
+    print("|---" * (len(rates) + 1) + "|")
+    for law in laws:
+        for sensor, rig in rigs:
+            out = []
+            for c in rates:
+                cell = next(x for x in cells if x["controller"] == law
+                            and x["control_rate"] == c and x["sensors"] == sensor)
+                flown = [x for x in runs if x["controller"] == law
+                         and x["control_rate"] == c and x["sensors"] == sensor]
+                failed = [x for x in flown if x["status"] != "ok"]
+                status = failed[0]["status"] if failed and all(
+                    x["status"] == failed[0]["status"] for x in failed) else "failed"
+                if sensor == "perfect":  # one flight: the seed moves nothing on the true state
+                    r = flown[0]
+                    out.append(f"ok, {float(r['iae_total']):.3f}" if r["status"] == "ok" else
+                               f"{r['status']} at {float(r['status_time']):.2f} s")
+                elif int(cell["ok"]) == 0:
+                    t = sorted(float(x["status_time"]) for x in failed)
+                    n = len(t)
+                    med = t[n // 2] if n % 2 else (t[n // 2 - 1] + t[n // 2]) / 2
+                    out.append(f"0 % ({status}, median t = {med:.2f} s)")
+                else:
+                    out.append(f"{round(100 * float(cell['ok_fraction']))} %, "
+                               f"{float(cell['iae_total_median']):.3f} "
+                               f"({float(cell['iae_total_p95']):.3f})")
+            print(f"| {names.get(law, law)}, {rig} | " + " | ".join(out) + " |")
+    print()
+
+
 def held_fmt(v):
     """3 significant digits (717, 307), 2 below 1 (0.046)."""
     return f"{v:.3g}" if v >= 1 else f"{v:.2g}"
@@ -133,6 +176,7 @@ def thesis_cells():
 
 rates_tables()
 rates_montecarlo()
+estimators_table()
 compare_table()
 mass_row()
 if runs_dir:
