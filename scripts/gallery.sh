@@ -75,6 +75,11 @@ for m in crazyflie heavy_lift; do
   cp "$work/$m/last_frame.png" "$work/media/${m}_chase.png"
 done
 
+# the study figures in media/ are not the gallery's (scripts/reproduce.sh writes media/rates_*.png):
+# kept as they are
+for f in media/rates_*.png; do
+  [[ -e $f ]] && cp "$f" "$work/media/"
+done
 total=$(du -cb "$work"/media/* | tail -1 | cut -f1)
 if (( total > 5 * 1024 * 1024 )); then
   echo "gallery.sh: media would be $total bytes, over the 5 MB budget" >&2
