@@ -67,6 +67,7 @@ std::string Quote(const std::string& s) {
 // One panel of a figure: curves (column, title, style) against t.
 struct Curve {
   std::string column, title, style;
+  double scale = 1.0;  // the curve is scale x the column (e.g. +-3 for a 3 sigma band)
 };
 struct Panel {
   std::string ylabel;
@@ -321,8 +322,11 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
   WriteFileAtomic(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
-FigureTrace::FigureTrace(const std::vector<std::string>& columns) {
-  for (const std::string& name : Columns()) {
+FigureTrace::FigureTrace(const std::vector<std::string>& columns) : names_(Columns()) {
+  if (std::find(columns.begin(), columns.end(), EstimateColumns().front()) != columns.end()) {
+    names_.insert(names_.end(), EstimateColumns().begin(), EstimateColumns().end());
+  }
+  for (const std::string& name : names_) {
     const auto it = std::find(columns.begin(), columns.end(), name);
     src_.push_back(it == columns.end() ? -1 : static_cast<int>(it - columns.begin()));
   }
@@ -337,6 +341,13 @@ const std::vector<std::string>& FigureTrace::Columns() {
       "t", "x", "y", "z", "phi", "theta", "psi", "x_des", "y_des", "z_des", "phi_des",
       "theta_des", "psi_des", "T", "tau_phi", "tau_theta", "tau_psi", "w1", "w2", "w3", "w4",
       "w1_des", "w2_des", "w3_des", "w4_des", "dx", "dy", "dz"};
+  return kColumns;
+}
+
+const std::vector<std::string>& FigureTrace::EstimateColumns() {
+  static const std::vector<std::string> kColumns = {
+      "err_x",   "err_y",   "err_z",   "err_vx",   "err_vy",   "err_vz",
+      "sigma_x", "sigma_y", "sigma_z", "sigma_vx", "sigma_vy", "sigma_vz"};
   return kColumns;
 }
 
@@ -376,7 +387,7 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
                                       const Scenario& s, const std::string& note) {
   std::vector<std::string> written;
   if (trace.rows_seen() < 2) return written;
-  const std::vector<std::string>& cols = FigureTrace::Columns();
+  const std::vector<std::string>& cols = trace.columns();
   const std::size_t m = cols.size();
   // The plotted rows: the kept ones, and the last one when the stride skipped it.
   std::vector<double> rows = trace.kept();
@@ -538,8 +549,11 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
       gp << "plot ";
       for (std::size_t k = 0; k < panels[i].curves.size(); ++k) {
         const Curve& c = panels[i].curves[k];
-        gp << (k ? ", " : "") << Quote(data) << " using 1:" << col(c.column) << " with lines "
-           << c.style << " title " << Quote(c.title);
+        const std::string y = c.scale == 1.0 ? col(c.column)
+                                             : "(" + FormatShort(c.scale) + "*$" +
+                                                   col(c.column) + ")";
+        gp << (k ? ", " : "") << Quote(data) << " using 1:" << y << " with lines " << c.style
+           << (c.title.empty() ? std::string(" notitle") : " title " + Quote(c.title));
       }
       gp << "\n";
     }
@@ -579,6 +593,26 @@ std::vector<std::string> WriteFigures(const std::string& dir, const FigureTrace&
         std::string("Rotor speeds, desired and ") + (ideal ? "applied" : "actual") + " (" +
             title_base + ")",
         rotors, true);
+  if (std::find(cols.begin(), cols.end(), "err_x") != cols.end()) {
+    // the estimate's error against the truth inside the estimator's own +-3 sigma (an EKF; the
+    // complementary filter keeps no covariance: no band)
+    const char* kBand = "lw 1 lc rgb '#7f7f7f'";
+    std::vector<Panel> est;
+    const std::vector<std::pair<std::string, std::string>> axes = {
+        {"x", "X [m]"}, {"y", "Y [m]"}, {"z", "Z [m]"},
+        {"vx", "v_x [m/s]"}, {"vy", "v_y [m/s]"}, {"vz", "v_z [m/s]"}};
+    for (const auto& [a, label] : axes) {
+      est.push_back({"error " + label,
+                     {{"sigma_" + a, "+-3{/Symbol s}", kBand, 3.0},
+                      {"sigma_" + a, "", kBand, -3.0},
+                      {"err_" + a, "estimate - truth", kActual}}});
+    }
+    multi("estimate.png",
+          "Estimation error, " + s.estimator + " on " + EscapeEnhanced(s.rig) + " (" +
+              title_base + ")",
+          est,
+          true);
+  }
   if (s.wind.type != "none") {
     multi("wind.png", "Disturbance acceleration D, " + s.wind.type + " (" + title_base + ")",
           {{"D_x [m/s^2]", {{"dx", "D_x", kActual}}},

@@ -111,11 +111,16 @@ class FigureTrace : public RowSink {
   explicit FigureTrace(const std::vector<std::string>& columns);
   void Row(const double* values, std::size_t n) override;
 
-  // The figure columns, in plotting order (gnuplot column i + 1).
+  // The figure columns every trace has, in plotting order (gnuplot column i + 1).
   static const std::vector<std::string>& Columns();
+  // Those of the estimation figure (estimate.png: err_* and sigma_* of x, y, z, vx, vy, vz),
+  // traced after Columns() when the rows have them (a run with an estimator).
+  static const std::vector<std::string>& EstimateColumns();
+  // This trace's columns: Columns(), then EstimateColumns() when the rows have them.
+  const std::vector<std::string>& columns() const { return names_; }
   long long rows_seen() const { return seen_; }
   std::size_t stride() const { return stride_; }
-  // Kept rows (row-major, Columns().size() values each; NaN for a column the rows lack).
+  // Kept rows (row-major, columns().size() values each; NaN for a column the rows lack).
   const std::vector<double>& kept() const { return kept_; }
   const std::vector<double>& last() const { return last_; }
   // Finite extremes over every row (NaN when a column never had a finite value).
@@ -123,6 +128,7 @@ class FigureTrace : public RowSink {
   double max(std::size_t c) const { return max_[c]; }
 
  private:
+  std::vector<std::string> names_;
   std::vector<int> src_;  // per figure column, its index in the rows (-1: absent)
   std::vector<double> kept_, last_, min_, max_;
   std::size_t stride_ = 1;

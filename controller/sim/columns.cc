@@ -91,10 +91,17 @@ const std::vector<ColumnGroup>& OptionalColumnGroups() {
            {"q_meas", "rad/s", [](const LogRow& r) { return r.sample.measured.w_B.y(); }},
            {"r_meas", "rad/s", [](const LogRow& r) { return r.sample.measured.w_B.z(); }},
        }},
-      // estimate: what an estimator reports of the estimate the law read (the "measured"
-      // group): 1 sigma of its error and the NEES against the true state (StateSensor::Report)
+      // estimate: the error of the estimate the law read (the "measured" group) against the true
+      // state, and what the estimator reports of it: 1 sigma of that error and the NEES
+      // (StateSensor::Report)
       {"estimate",
        {
+           {"err_x", "m", [](const LogRow& r) { return r.sample.measured.p_W.x() - r.sample.x.p_W.x(); }},
+           {"err_y", "m", [](const LogRow& r) { return r.sample.measured.p_W.y() - r.sample.x.p_W.y(); }},
+           {"err_z", "m", [](const LogRow& r) { return r.sample.measured.p_W.z() - r.sample.x.p_W.z(); }},
+           {"err_vx", "m/s", [](const LogRow& r) { return r.sample.measured.v_W.x() - r.sample.x.v_W.x(); }},
+           {"err_vy", "m/s", [](const LogRow& r) { return r.sample.measured.v_W.y() - r.sample.x.v_W.y(); }},
+           {"err_vz", "m/s", [](const LogRow& r) { return r.sample.measured.v_W.z() - r.sample.x.v_W.z(); }},
            {"sigma_x", "m", [](const LogRow& r) { return r.sample.estimate.sigma[0]; }},
            {"sigma_y", "m", [](const LogRow& r) { return r.sample.estimate.sigma[1]; }},
            {"sigma_z", "m", [](const LogRow& r) { return r.sample.estimate.sigma[2]; }},

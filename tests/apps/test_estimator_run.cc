@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,32 @@ TEST(EstimatorKey, MetricsSumUpTheEstimationErrorAndNees) {
   const RunResult t = RunScenario(truth, o);
   EXPECT_FALSE(t.metrics.contains("estimation"));
   EXPECT_EQ(t.timeseries.columns, TimeSeriesColumnNames());
+}
+
+// Issue 22 item 3: the figure of the estimate against the truth. GIVEN a 1 s run on pose_imu +
+// ekf with figures THEN estimate.png is there, a PNG, and the CSV's err_* columns are the
+// measured columns less the true ones; a run without an estimator draws no estimate.png.
+TEST(EstimatorKey, ARunDrawsTheEstimationErrorFigure) {
+  TempDir tmp;
+  const std::string scn = tmp.Write(
+      "s.yaml", "duration: 1\ncontrol_rate: 250\ncontroller: bsc\nvideo: {enabled: false}\n"
+                "trajectory: {type: circle}\ninitial: {position: [0, 0.5, 3]}\n"
+                "sensors: pose_imu\nestimator: ekf\n");
+  testing_util::Result r = Quadsim("run " + Q(scn) + " --quiet --out " + Q(tmp.Path("o")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream png(tmp.Path("o/estimate.png"), std::ios::binary);
+  char sig[8] = {0};
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  const TimeSeries ts = Fly("pose_imu", "ekf", 2);
+  const std::vector<double> e = ts.Column("err_vy"), m = ts.Column("vy_meas"),
+                            t = ts.Column("vy");
+  for (std::size_t k = 0; k < e.size(); ++k) ASSERT_EQ(e[k], m[k] - t[k]) << k;
+  r = Quadsim("run " + Q(scn) + " --quiet --set sensors=perfect --set estimator=truth --out " +
+              Q(tmp.Path("t")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.Path("t/position.png")));
+  EXPECT_FALSE(fs::exists(tmp.Path("t/estimate.png")));
 }
 
 TEST(EstimatorKey, SameSeedSameBytesOtherSeedOtherBytes) {
