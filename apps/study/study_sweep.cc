@@ -813,7 +813,13 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
   }
   if (spec.montecarlo.enabled) {
     os << ",sample";
-    for (const DrawSpec& ds : spec.montecarlo.draws) os << "," << CsvField(ds.key);
+    // a drawn key named like a fixed column (seed, mass) gets "drawn_": no two columns share
+    // a name (the fixed column keeps what the flight flew, the same value)
+    static const std::set<std::string> kFixed = {"run",        "label",     "mass", "wind",
+                                                 "controller", "actuation", "seed"};
+    for (const DrawSpec& ds : spec.montecarlo.draws) {
+      os << "," << CsvField(kFixed.count(ds.key) > 0 ? "drawn_" + ds.key : ds.key);
+    }
   }
   os << ",status,status_time,status_reason,t_end";
   for (int c = 0; c < kNumChannels; ++c) os << ",iae_" << ChannelName(c);

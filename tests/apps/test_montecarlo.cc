@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -278,11 +279,13 @@ TEST_F(MonteCarloTest, TablesIdenticalForOneAndTwoThreads) {
   std::string line;
   std::getline(csv, line);
   const std::vector<std::string> head = SplitCsvLine(line);
+  // the drawn seed is "drawn_seed": no two columns share a name (it was "seed" twice)
   EXPECT_EQ(line.rfind("run,label,mass,wind,controller,actuation,seed,sample,mismatch.mass,"
-                       "mismatch.inertia,seed,status,",
+                       "mismatch.inertia,drawn_seed,status,",
                        0),
             0u)
       << line;
+  EXPECT_EQ(std::set<std::string>(head.begin(), head.end()).size(), head.size()) << line;
   const int iae_col = static_cast<int>(std::find(head.begin(), head.end(), "iae_total") - head.begin());
   const int status_col = static_cast<int>(std::find(head.begin(), head.end(), "status") - head.begin());
   std::vector<std::vector<double>> iae(2);
