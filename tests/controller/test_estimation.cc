@@ -45,6 +45,16 @@ std::unique_ptr<RawSensors> MakeRaw(const RawSensorConfig& c) {
   return s;
 }
 
+// Steps k = 0 .. last of a vehicle held at x: every raw sample of each step into `ekf`.
+void HoldAt(const State& x, long long last, RawSensors* raw, Ekf* ekf) {
+  std::vector<RawSample> out;
+  for (long long k = 0; k <= last; ++k) {
+    out.clear();
+    raw->Sample(k, x, &out);
+    for (const RawSample& s : out) ekf->Add(s);
+  }
+}
+
 // The thesis circle (CircleTrajectory's defaults: centre (0, 0.5), radius 0.5 m, 40 s, z 3 m)
 // flown exactly: position and velocity of the reference, the attitude whose body z is along
 // the specific force a - g_W with heading psi_ref (a differentially flat quadrotor's), rates by
@@ -474,12 +484,7 @@ TEST(Ekf, ConstantImuBiasesAreEstimatedWithinThreeSigmaAfterTwentySecondsOfHover
   hover.p_W << 0, 0, 1;
   hover.euler << 0, 0, 0.5;
   ekf.Reset(hover, 0);
-  std::vector<RawSample> out;
-  for (long long k = 0; k <= 20000; ++k) {
-    out.clear();
-    raw->Sample(k, hover, &out);
-    for (const RawSample& s : out) ekf.Add(s);
-  }
+  HoldAt(hover, 20000, raw.get(), &ekf);
   // THEN each bias is within 3 sigma of the truth, and sigma has shrunk below a third of the
   // bias (learnt, not just covered by the prior)
   const Vector16d sigma = ekf.Sigma();
