@@ -10,14 +10,11 @@ constexpr double kPi = 3.14159265358979323846;
 ComplementaryConfig ComplementaryConfigFor(const RawSensors& sensors) {
   ComplementaryConfig c;
   c.gravity = sensors.config().gravity;
-  const double dt = sensors.config().channel[kRawAccel].sensor.rate > 0
-                        ? 1.0 / sensors.config().channel[kRawAccel].sensor.rate /
-                              static_cast<double>(sensors.imu_period())
-                        : 0.0;
   for (int ch = 0; ch < kNumRawChannels; ++ch) {
     const double rate = sensors.config().channel[ch].sensor.rate;
-    // rate 0 = every plant step; the IMU period in steps times dt is then the step
-    c.period[ch] = rate > 0 ? 1.0 / rate : dt;
+    // rate 0 = every plant step: the period is the step (it was 0 when the IMU's rate was 0
+    // too, which switched every correction off)
+    c.period[ch] = rate > 0 ? 1.0 / rate : sensors.dt();
   }
   c.horizon = sensors.max_latency() + sensors.imu_period();
   return c;

@@ -104,6 +104,8 @@ class RawSensors {
   const RawSensorConfig& config() const { return config_; }
   // Steps of one IMU period.
   long long imu_period() const { return channel_[kRawAccel].period; }
+  // The plant step [s] the sensors sample on.
+  double dt() const { return dt_; }
   // The largest latency of an enabled channel, in steps (how far back an estimator replays).
   long long max_latency() const;
 

@@ -308,6 +308,31 @@ TEST(Estimators, TrackTheThesisCircleExactlyWithExactSensors) {
   }
 }
 
+// A channel at rate 0 samples every plant step. GIVEN the pose_imu rig, exact, with every
+// channel at rate 0, and the complementary filter started 0.1 rad off in roll at a level hover
+// THEN the motion-capture attitude pulls it back: below 0.02 rad after 2 s (k_P = 2/s with the
+// gyro-bias integral: a second-order loop, measured 0.0135). Its correction period was 0 when
+// the IMU's rate was 0 too, so the error stayed 0.1 rad.
+TEST(Complementary, ChannelsAtRateZeroStillCorrect) {
+  RawSensorConfig c = Exact("pose_imu");
+  for (int ch = 0; ch < kNumRawChannels; ++ch) c.channel[ch].sensor.rate = 0;
+  auto raw = MakeRaw(c);
+  ASSERT_TRUE(raw);
+  ComplementaryFilter f(ComplementaryConfigFor(*raw));
+  State hover, start;
+  hover.p_W << 0, 0, 1;
+  start = hover;
+  start.euler.x() = 0.1;
+  f.Reset(start, 0);
+  std::vector<RawSample> out;
+  for (long long k = 0; k <= 2000; ++k) {
+    out.clear();
+    raw->Sample(k, hover, &out);
+    for (const RawSample& s : out) f.Add(s);
+  }
+  EXPECT_LT(std::abs(f.Estimate().euler.x()), 0.02);
+}
+
 // The discrete algebraic Riccati equation of the filter, X = F X F^T - F X H^T (H X H^T +
 // R)^-1 H X F^T + Q, by the structured doubling algorithm (Chu, Fan, Lin & Wang 2004): with
 // A0 = F^T, G0 = H^T R^-1 H, H0 = Q, iterate A' = A (I + G H)^-1 A, G' = G + A (I + G H)^-1 G
