@@ -57,6 +57,17 @@ TEST(AeroTest, FreeFallReachesTerminalVelocity) {
   EXPECT_NEAR(x.body.v_W.x(), 0.0, 1e-15);
 }
 
+// Air moving at `mean` everywhere, for ever (null when refused: the test then fails).
+std::unique_ptr<AirField> ConstantAir(const Eigen::Vector3d& mean) {
+  AirConfig c;
+  c.type = "constant";
+  c.mean = mean;
+  std::string error;
+  std::unique_ptr<AirField> air = c.Make(&error);
+  EXPECT_TRUE(air) << error;
+  return air;
+}
+
 // Issue 20 item 5: the body drag is the quadratic law F_B = -|v| C v with C = diag(c) in the body
 // frame (RotorPy's form). GIVEN a tilted vehicle (roll 0.3, pitch -0.2, yaw 0.7 rad) at rest,
 // rotors stopped, in a steady wind V_W = (3, -4, 2) m/s (oblique in the body frame) and the
@@ -68,12 +79,9 @@ TEST(AeroTest, BodyDragIsTheQuadraticLawInObliqueAir) {
   const Airframe a = Airframe::Thesis();
   AeroParams p = TestParams();
   p.rotor_radius = 0.0;
-  AirConfig c;
-  c.type = "constant";
-  c.mean = Eigen::Vector3d(3.0, -4.0, 2.0);
-  std::string error;
-  auto air = c.Make(&error);
-  ASSERT_TRUE(air) << error;
+  const Eigen::Vector3d wind(3.0, -4.0, 2.0);  // m/s
+  const auto air = ConstantAir(wind);
+  ASSERT_TRUE(air);
   const Aerodynamics aero(p, air.get());
   AnalyticPlant plant(a, nullptr, &aero), bare(a);
   PlantState x;
@@ -83,7 +91,7 @@ TEST(AeroTest, BodyDragIsTheQuadraticLawInObliqueAir) {
   const Vector16d dx = plant.Derivative(0.0, x, stopped);
   const Vector16d d0 = bare.Derivative(0.0, x, stopped);
   const Eigen::Matrix3d r = RotationFromEuler(x.body.euler);
-  const Eigen::Vector3d v_b = r.transpose() * (-c.mean);
+  const Eigen::Vector3d v_b = r.transpose() * (-wind);
   const Eigen::Vector3d f_b(-v_b.norm() * 0.03 * v_b.x(), -v_b.norm() * 0.04 * v_b.y(),
                             -v_b.norm() * 0.05 * v_b.z());
   const Eigen::Vector3d expected = r * f_b / a.mass;
@@ -104,12 +112,8 @@ TEST(AeroTest, HoverInCrosswindFeelsHForceAndBodyDrag) {
   const Airframe a = Airframe::Thesis();
   AeroParams p = TestParams();
   p.rotor_radius = 0.0;
-  AirConfig c;
-  c.type = "constant";
-  c.mean = Eigen::Vector3d(5.0, 0.0, 0.0);
-  std::string error;
-  auto air = c.Make(&error);
-  ASSERT_TRUE(air) << error;
+  const auto air = ConstantAir(Eigen::Vector3d(5.0, 0.0, 0.0));
+  ASSERT_TRUE(air);
   const Aerodynamics aero(p, air.get());
   AnalyticPlant plant(a, nullptr, &aero), still(a);
   PlantState x;

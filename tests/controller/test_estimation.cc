@@ -45,13 +45,13 @@ std::unique_ptr<RawSensors> MakeRaw(const RawSensorConfig& c) {
   return s;
 }
 
-// Steps k = 0 .. last of a vehicle held at x: every raw sample of each step into `ekf`.
-void HoldAt(const State& x, long long last, RawSensors* raw, Ekf* ekf) {
+// Steps k = 0 .. last of a vehicle held at x: every raw sample of each step into `estimator`.
+void HoldAt(const State& x, long long last, RawSensors* raw, Estimator* estimator) {
   std::vector<RawSample> out;
   for (long long k = 0; k <= last; ++k) {
     out.clear();
     raw->Sample(k, x, &out);
-    for (const RawSample& s : out) ekf->Add(s);
+    for (const RawSample& s : out) estimator->Add(s);
   }
 }
 
@@ -324,12 +324,7 @@ TEST(Complementary, ChannelsAtRateZeroStillCorrect) {
   start = hover;
   start.euler.x() = 0.1;
   f.Reset(start, 0);
-  std::vector<RawSample> out;
-  for (long long k = 0; k <= 2000; ++k) {
-    out.clear();
-    raw->Sample(k, hover, &out);
-    for (const RawSample& s : out) f.Add(s);
-  }
+  HoldAt(hover, 2000, raw.get(), &f);
   EXPECT_LT(std::abs(f.Estimate().euler.x()), 0.02);
 }
 
